@@ -1,0 +1,5 @@
+add_executable(pianohands main.cpp info_command.cpp)
+target_compile_definitions(pianohands PRIVATE PH_VERSION="${PROJECT_VERSION}")
+target_link_libraries(pianohands PRIVATE ph_config ph_scene ph_solver ph_raytrace ph_scores
+                                         ph_core CLI11::CLI11 nlohmann_json::nlohmann_json)
+ph_target_defaults(pianohands)

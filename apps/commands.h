@@ -1,0 +1,12 @@
+// The subcommands of the pianohands program; each Add* registers one on the app.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+namespace ph::apps {
+
+// Each function adds one subcommand with its flags and a callback that does the work. The
+// callbacks throw ph::Error on bad input; main prints it and exits non-zero.
+void AddInfoCommand(CLI::App& app);
+
+}  // namespace ph::apps

@@ -1,0 +1,3 @@
+add_library(ph_core error.cpp check.cpp progress.cpp)
+target_link_libraries(ph_core PUBLIC Eigen3::Eigen)
+ph_target_defaults(ph_core)

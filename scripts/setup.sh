@@ -1,0 +1,36 @@
+#!/usr/bin/env bash
+# Installs every Debian 12 package pianohands needs to build, test and make movies.
+# Idempotent: packages already present are left alone. Run as root (or with sudo available).
+set -euo pipefail
+
+packages=(
+  # toolchain
+  build-essential cmake ninja-build pkg-config git clang-14 clang-format-14 libclang-rt-14-dev
+  # libraries
+  libeigen3-dev libpugixml-dev libzip-dev zipcmp zipmerge ziptool libcli11-dev
+  libtomlplusplus-dev nlohmann-json3-dev libtinygltf-dev libspdlog-dev libfmt-dev
+  libembree-dev libopenimageio-dev openimageio-tools libopenexr-dev libopencolorio-dev
+  libgtest-dev libgmock-dev libbenchmark-dev
+  # movies, sound and the independent score reader used by the tests
+  ffmpeg fluidsynth fluid-soundfont-gm musescore3
+)
+
+sudo_cmd=()
+if [ "$(id -u)" -ne 0 ]; then sudo_cmd=(sudo); fi
+
+missing=()
+for p in "${packages[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$p")
+  fi
+done
+
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "setup: all ${#packages[@]} packages present"
+  exit 0
+fi
+
+echo "setup: installing ${#missing[@]} packages: ${missing[*]}"
+export DEBIAN_FRONTEND=noninteractive
+"${sudo_cmd[@]}" apt-get update -q
+"${sudo_cmd[@]}" apt-get install -y -q --no-install-recommends "${missing[@]}"

@@ -1,0 +1,1 @@
+# Score reading tests (scores_test) are added with the reader.
