@@ -1,3 +1,5 @@
-# Filled by later work; an interface target keeps the link graph whole.
-add_library(ph_config INTERFACE)
-target_link_libraries(ph_config INTERFACE ph_scene ph_solver ph_raytrace ph_scores ph_core)
+# TOML configuration files and the loader that maps them onto the modules' Options structs.
+add_library(ph_config arm_model_config.cpp)
+target_link_libraries(ph_config PUBLIC ph_scene ph_solver ph_raytrace ph_scores ph_core
+                                       tomlplusplus::tomlplusplus)
+ph_target_defaults(ph_config)

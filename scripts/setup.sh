@@ -11,6 +11,8 @@ packages=(
   libtomlplusplus-dev nlohmann-json3-dev libtinygltf-dev libspdlog-dev libfmt-dev
   libembree-dev libopenimageio-dev openimageio-tools libopenexr-dev libopencolorio-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  # the peer of the IK benchmark (tests/solver/ik_benchmark.cpp): Orocos KDL's tree IK solver
+  liborocos-kdl-dev
   # movies, sound and the independent score reader used by the tests
   ffmpeg fluidsynth fluid-soundfont-gm musescore3
 )

@@ -1,3 +1,6 @@
-# Filled by later work; an interface target keeps the link graph whole.
-add_library(ph_solver INTERFACE)
-target_link_libraries(ph_solver INTERFACE ph_scores ph_core)
+# The arm-hand kinematic model, forward kinematics and Jacobians, and the paper's IK methods.
+add_library(ph_solver arm_model.cpp kinematics.cpp ik.cpp shoulder_placement.cpp)
+target_link_libraries(ph_solver PUBLIC ph_scores ph_core Eigen3::Eigen)
+ph_target_defaults(ph_solver)
+# The keyboard layout and the fingering fallback.
+target_sources(ph_solver PRIVATE keyboard.cpp fingering.cpp fingering_cost.cpp)

@@ -1,0 +1,327 @@
+// Newton iterations for key poses: the paper's four steps in one form, with a joint-limit active
+// set.
+//
+// All four methods take the step that minimises a diagonal quadratic over the linearised
+// constraint J dq = e (Eq. (2)) restricted to the free joints:
+//   dq = d + D Jᵀ (J D Jᵀ + λ² I)⁻¹ (e − J d)
+//   A: D = I,          d = 0            → dq = J⁺ e, Eq. (3) with k = 0
+//   B: D = W⁻¹,        d = 0            → dq = J_w⁺ e, Eq. (4)
+//   C: D = Sigma,      d = q_b − q      → Eq. (7)–(9) in the closed form of anatomy.md §2.5:
+//      q = q0 + J_Sigma⁺ ṗ + (I − J_Sigma⁺ J)(q_b − q0), J_Sigma⁺ = Sigma Jᵀ (J Sigma Jᵀ)⁻¹,
+//      which is Eq. (3) with the k that solves Aᵀ Sigma⁻¹ A k = Aᵀ Sigma⁻¹ b (Eq. (9)).
+//   D: D = W^-½ Sigma W^-½ (= Sigma W⁻¹ for diagonal W), d = q_b − q: the prior energy with
+//      each joint's deviation from rest costing W_jj times more (with Sigma = I this is
+//      Komura's weighted norm measured from the rest pose); W = I gives C exactly.
+// The null-space pull toward q_b in C/D has to be measured from q_b, not from the previous
+// pose: on the affine set of Eq. (3) any particular solution (J⁺ṗ or J_w⁺ṗ) spans the same
+// set, so the prior minimiser would not depend on W otherwise.
+//
+// The paper solves Eq. (9) by SVD; the closed form above with damped (J D Jᵀ + λ² I) is the same
+// minimiser and needs one 3m × 3m Cholesky factorisation per step. Each iteration: forward
+// kinematics, residual, step, trust radius. A step that made the residual worse is undone and
+// retried with half the radius and half the prior pull. A and B stop once every target is within
+// tolerance_m; C and D also wait for their null-space motion to fall below step_tolerance_rad.
+// No 0.1 % improvement in stall_iterations iterations means unreachable.
+#include "solver/ik.h"
+
+#include <Eigen/Cholesky>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+#include "core/error.h"
+
+namespace ph::solver {
+namespace {
+
+using GramMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxRows, kMaxRows>;
+
+// D's diagonal and whether the step pulls toward q_b.
+JointVector MethodDiagonal(const ArmModel& model, IkMethod method, bool* prior) {
+  *prior = method == IkMethod::kPrior || method == IkMethod::kWeightedPrior;
+  switch (method) {
+    case IkMethod::kSimple:
+      return JointVector::Ones();
+    case IkMethod::kWeighted:
+      return model.weight().cwiseInverse();
+    case IkMethod::kPrior:
+      return model.sigma_squared();
+    case IkMethod::kWeightedPrior:
+      return model.sigma_squared().cwiseQuotient(model.weight());
+  }
+  return JointVector::Ones();
+}
+
+// e = targets − points, and the largest point distance.
+double Residual(int count, IkWorkspace* ws) {
+  ws->e.resize(3 * count);
+  double worst = 0.0;
+  for (int i = 0; i < count; ++i) {
+    const Eigen::Vector3d d = ws->targets[i] - ws->data.p_KP[ws->points[i]];
+    ws->e.segment<3>(3 * i) = d;
+    worst = std::max(worst, d.norm());
+  }
+  return worst;
+}
+
+// The stacked Jacobian is sparse in a known way: the seven arm columns are shared by every
+// point, and each finger's four columns belong to its pad alone (zero elsewhere). The
+// products below use that; they equal the dense ones.
+constexpr int kArmJoints = kWristDeviation + 1;
+
+int OwnColumn(int point) {
+  return point < kNumFingers ? FingerFirstJoint(point + 1) : -1;
+}
+
+// J v.
+StackedVector TimesJ(const IkWorkspace& ws, int count, const JointVector& v) {
+  StackedVector out = ws.J.leftCols<kArmJoints>().lazyProduct(v.head<kArmJoints>());
+  for (int i = 0; i < count; ++i) {
+    const int c = OwnColumn(ws.points[i]);
+    if (c >= 0) out.segment<3>(3 * i).noalias() += ws.J.block<3, 4>(3 * i, c) * v.segment<4>(c);
+  }
+  return out;
+}
+
+// Jᵀ y.
+JointVector TimesJt(const IkWorkspace& ws, int count, const StackedVector& y) {
+  JointVector out = JointVector::Zero();
+  out.head<kArmJoints>().noalias() = ws.J.leftCols<kArmJoints>().transpose().lazyProduct(y);
+  for (int i = 0; i < count; ++i) {
+    const int c = OwnColumn(ws.points[i]);
+    if (c >= 0) {
+      out.segment<4>(c).noalias() += ws.J.block<3, 4>(3 * i, c).transpose() * y.segment<3>(3 * i);
+    }
+  }
+  return out;
+}
+
+// J D Jᵀ for diagonal D, in fixed-size 3 × 3 blocks (symmetric: the upper ones are mirrored).
+void Gram(const IkWorkspace& ws, int count, const JointVector& D, GramMatrix* G) {
+  G->resize(3 * count, 3 * count);
+  for (int a = 0; a < count; ++a) {
+    const Eigen::Matrix<double, 3, kArmJoints> JD_a =
+        ws.J.block<3, kArmJoints>(3 * a, 0) * D.head<kArmJoints>().asDiagonal();
+    for (int b = 0; b <= a; ++b) {
+      const Eigen::Matrix3d block = JD_a * ws.J.block<3, kArmJoints>(3 * b, 0).transpose();
+      G->block<3, 3>(3 * a, 3 * b) = block;
+      if (b != a) G->block<3, 3>(3 * b, 3 * a) = block.transpose();
+    }
+  }
+  for (int i = 0; i < count; ++i) {
+    const int c = OwnColumn(ws.points[i]);
+    if (c < 0) continue;
+    const Eigen::Matrix<double, 3, 4> block = ws.J.block<3, 4>(3 * i, c);
+    G->block<3, 3>(3 * i, 3 * i).noalias() +=
+        (block * D.segment<4>(c).asDiagonal()) * block.transpose();
+  }
+}
+
+// One Newton step from q (see the file comment) with the pull d = `pull`, keeping q + dq inside
+// the limits: joints the step would push past a limit are set onto it and dropped from the free
+// set, and the step is recomputed for the rest.
+JointVector LimitedStep(const ArmModel& model, const JointVector& q, const JointVector& diagonal,
+                        const JointVector& pull, int count, double residual,
+                        const IkOptions& options, IkWorkspace* ws) {
+  const int rows = 3 * count;
+  JointVector free = JointVector::Ones();
+  JointVector dq_fixed = JointVector::Zero();
+  JointVector dq = JointVector::Zero();
+  GramMatrix G;
+  for (int round = 0; round <= kNumJoints; ++round) {
+    const JointVector D = diagonal.cwiseProduct(free);
+    const JointVector d = pull.cwiseProduct(free);
+    dq = d + dq_fixed;
+    if (rows > 0) {
+      const StackedVector rhs = ws->e - TimesJ(*ws, count, dq);
+      Gram(*ws, count, D, &G);
+      // Damped least squares keeps G positive definite at singular poses. The damping fades
+      // with the residual (Levenberg–Marquardt style): damping lets the null-space pull of
+      // C/D leak into the constraints by lambda² G⁻¹ J d, which must vanish at convergence.
+      const double mean = G.trace() / rows + 1e-300;
+      const double fade = std::min(1.0, residual / options.damping_length_m);
+      double lambda2 = mean * std::max(options.damping * options.damping * fade * fade, 1e-12);
+      G.diagonal().array() += lambda2;
+      Eigen::LLT<GramMatrix> llt(G);
+      while (llt.info() != Eigen::Success && lambda2 < mean) {
+        G.diagonal().array() += 1e3 * lambda2;
+        lambda2 *= 1e3;
+        llt.compute(G);
+      }
+      const StackedVector y = llt.solve(rhs);
+      dq += D.cwiseProduct(TimesJt(*ws, count, y));
+    }
+    bool clamped = false;
+    for (int j = 0; j < kNumJoints; ++j) {
+      if (free[j] == 0.0) continue;
+      const double next = q[j] + dq[j];
+      if (next > model.upper()[j] || next < model.lower()[j]) {
+        dq_fixed[j] = (next > model.upper()[j] ? model.upper()[j] : model.lower()[j]) - q[j];
+        free[j] = 0.0;
+        clamped = true;
+      }
+    }
+    if (!clamped) break;
+  }
+  return dq;
+}
+
+// The step of the method. For C and D the null-space pull toward q_b is halved until the
+// limited step keeps at least three quarters of the Newton progress on the constraints: a pull
+// that drives joints onto their limits must not undo the reaching (the constraints come first).
+JointVector MethodStep(const ArmModel& model, const JointVector& q, const JointVector& diagonal,
+                       bool prior, double pull_scale, int count, double residual,
+                       const IkOptions& options, IkWorkspace* ws) {
+  if (!prior) {
+    return LimitedStep(model, q, diagonal, JointVector::Zero(), count, residual, options, ws);
+  }
+  const double e_norm = ws->e.norm();
+  JointVector pull = pull_scale * (model.q_b() - q);
+  JointVector dq;
+  for (int halving = 0; halving < 8; ++halving, pull *= 0.5) {
+    dq = LimitedStep(model, q, diagonal, pull, count, residual, options, ws);
+    const double predicted = (ws->e - TimesJ(*ws, count, dq)).norm();
+    if (predicted <= 0.25 * e_norm + 0.1 * options.tolerance_m) return dq;
+  }
+  return LimitedStep(model, q, diagonal, JointVector::Zero(), count, residual, options, ws);
+}
+
+// `finger` is 1..5, or 0 for the wrist; the message is only built on failure.
+void CheckTarget(const ArmModel& model, const Eigen::Vector3d& p, int finger) {
+  const double distance = (p - model.p_KS()).norm();
+  if (!p.allFinite() || !(distance <= 2.0 * model.reach_m())) {
+    std::ostringstream message;
+    message << "IK target for "
+            << (finger == 0 ? std::string("the wrist") : "finger " + std::to_string(finger))
+            << " at (" << p.x() << ", " << p.y() << ", " << p.z()
+            << ") m in K is not a usable position (the arm reaches " << model.reach_m()
+            << " m from its shoulder); check the keyboard layout and key frames";
+    throw Error(message.str());
+  }
+}
+
+}  // namespace
+
+std::string ToString(IkMethod method) {
+  switch (method) {
+    case IkMethod::kSimple:
+      return "simple";
+    case IkMethod::kWeighted:
+      return "weighted";
+    case IkMethod::kPrior:
+      return "prior";
+    case IkMethod::kWeightedPrior:
+      return "weighted-prior";
+  }
+  return "?";
+}
+
+IkMethod ParseIkMethod(const std::string& name) {
+  for (IkMethod m :
+       {IkMethod::kSimple, IkMethod::kWeighted, IkMethod::kPrior, IkMethod::kWeightedPrior}) {
+    if (ToString(m) == name) return m;
+  }
+  throw Error("unknown IK method '" + name +
+              "'; use simple, weighted, prior or weighted-prior (the paper's A, B, C, D)");
+}
+
+IkResult SolveKeyPose(const ArmModel& model, const KeyPoseTargets& targets, const JointVector& q0,
+                      const IkOptions& options, IkWorkspace* ws) {
+  if (!q0.allFinite()) throw Error("IK start pose q0 has a non-finite joint angle");
+  // The constrained points, in a fixed order (fingers 1..5, then the wrist).
+  int count = 0;
+  for (int f = 0; f < kNumFingers; ++f) {
+    if (!targets.p_KF[f]) continue;
+    CheckTarget(model, *targets.p_KF[f], f + 1);
+    ws->points[count] = f;
+    ws->targets[count++] = *targets.p_KF[f];
+  }
+  if (targets.p_KW) {
+    CheckTarget(model, *targets.p_KW, 0);
+    ws->points[count] = kWristPoint;
+    ws->targets[count++] = *targets.p_KW;
+  }
+
+  bool prior = false;
+  const JointVector diagonal = MethodDiagonal(model, options.method, &prior);
+  IkResult result;
+  JointVector q = q0.cwiseMax(model.lower()).cwiseMin(model.upper());
+  JointVector q_best = q;
+  JointVector q_previous = q;
+  double best = std::numeric_limits<double>::infinity();
+  double previous_residual = best;
+  double trust_rad = options.max_step_rad;
+  double pull_scale = 1.0;
+  double last_step_rad = 0.0;
+  int since_better = 0;
+  int iteration = 0;
+  double residual = 0.0;
+  for (;; ++iteration) {
+    // Where the points are, how far from their targets.
+    ForwardKinematics(model, q, &ws->data);
+    residual = Residual(count, ws);
+
+    // Backtracking: a step that made the residual worse is undone and retried with half the
+    // trust radius and half the null-space pull of C/D; the fingers' null spaces are curved
+    // enough for full steps to oscillate. Rejected steps count as iterations, not as stalls.
+    const bool worse = iteration > 0 && residual > std::max(previous_residual, options.tolerance_m);
+    if (worse && trust_rad > options.step_tolerance_rad) {
+      trust_rad = 0.5 * std::min(trust_rad, last_step_rad);
+      pull_scale *= 0.5;
+      q = q_previous;
+      previous_residual = std::numeric_limits<double>::infinity();
+      if (iteration >= options.max_iterations) break;
+      continue;
+    }
+    if (residual < best * (1.0 - 1e-3)) {
+      since_better = 0;
+    } else {
+      ++since_better;
+    }
+    if (residual < best) {
+      best = residual;
+      q_best = q;
+    }
+    const bool reached = residual <= options.tolerance_m;
+    if (reached && !prior) break;
+    if (!reached && since_better >= options.stall_iterations) break;
+    if (iteration >= options.max_iterations) break;
+
+    // The step, limited to the box and to the trust radius.
+    ComputeStackedJacobian(model, ws->data, ws->points.data(), count, &ws->J);
+    JointVector dq =
+        MethodStep(model, q, diagonal, prior, pull_scale, count, residual, options, ws);
+    const double largest = dq.cwiseAbs().maxCoeff();
+    if (largest > trust_rad) dq *= trust_rad / largest;
+    last_step_rad = std::min(largest, trust_rad);
+    if (reached && std::min(largest, trust_rad) <= options.step_tolerance_rad) break;
+    q_previous = q;
+    previous_residual = residual;
+    trust_rad = std::min(options.max_step_rad, 2.0 * trust_rad);
+    pull_scale = std::min(1.0, 2.0 * pull_scale);
+    // The step keeps q inside the box up to rounding; the clamp removes the rounding.
+    q = (q + dq).cwiseMax(model.lower()).cwiseMin(model.upper());
+  }
+
+  result.iterations = iteration;
+  if (residual <= options.tolerance_m) {
+    result.q = q;
+    result.residual_m = residual;
+    result.status = IkStatus::kConverged;
+  } else {
+    result.q = q_best;
+    result.residual_m = best;
+    result.status = best <= options.tolerance_m ? IkStatus::kConverged : IkStatus::kUnreachable;
+  }
+  return result;
+}
+
+IkResult SolveKeyPose(const ArmModel& model, const KeyPoseTargets& targets, const JointVector& q0,
+                      const IkOptions& options) {
+  IkWorkspace workspace;
+  return SolveKeyPose(model, targets, q0, options, &workspace);
+}
+
+}  // namespace ph::solver

@@ -1,0 +1,77 @@
+// Key-pose inverse kinematics, the paper's four ways (Eq. (3), (4), (7)–(9)), within joint limits.
+#pragma once
+
+#include <Eigen/Core>
+
+#include <array>
+#include <optional>
+#include <string>
+
+#include "solver/arm_model.h"
+#include "solver/kinematics.h"
+
+namespace ph::solver {
+
+// DESIGN.md's table: A..D.
+enum class IkMethod {
+  kSimple,         // A: k = 0, W = I, Eq. (3)
+  kWeighted,       // B: k = 0, J_w⁺ with the model's diagonal W, Eq. (4)
+  kPrior,          // C: W = I, k minimising the prior energy, Eq. (7)–(9)
+  kWeightedPrior,  // D: both; equals C when W = I
+};
+
+// "simple", "weighted", "prior", "weighted-prior"; ParseIkMethod throws ph::Error otherwise.
+std::string ToString(IkMethod method);
+IkMethod ParseIkMethod(const std::string& name);
+
+struct IkOptions {
+  IkMethod method = IkMethod::kPrior;
+  double tolerance_m = 0.05e-3;  // largest fingertip distance counted as reached
+  int max_iterations = 200;
+  // C and D: the null-space (prior) step must also fall below this, rad (largest joint).
+  double step_tolerance_rad = 1e-5;
+  // Damped least squares: lambda² = (damping · min(1, residual / damping_length_m))² · mean
+  // diagonal of J D Jᵀ, so the step stays finite at singular poses and exact at the solution.
+  double damping = 1e-2;
+  double damping_length_m = 0.01;
+  double max_step_rad = 0.3;  // largest joint change per Newton step
+  // Stop as unreachable after this many iterations without a 0.1 % better residual.
+  int stall_iterations = 12;
+};
+
+// Fingertip targets in K for any subset of fingers 1..5 (index 0..4), and optionally the wrist.
+struct KeyPoseTargets {
+  std::array<std::optional<Eigen::Vector3d>, kNumFingers> p_KF;  // m
+  std::optional<Eigen::Vector3d> p_KW;                           // m
+};
+
+enum class IkStatus {
+  kConverged,    // every target within tolerance_m, q within limits
+  kUnreachable,  // no pose within limits reaches; q is the best found, residual its error
+};
+
+struct IkResult {
+  JointVector q;  // rad, always within the model's limits and finite
+  IkStatus status = IkStatus::kUnreachable;
+  int iterations = 0;
+  double residual_m = 0.0;  // largest distance of a constrained point from its target
+};
+
+// The scratch space of one solve; allocate once and reuse (the solve allocates nothing).
+struct IkWorkspace {
+  ArmData data;
+  StackedJacobian J;
+  StackedVector e;
+  std::array<int, kNumPoints> points;
+  std::array<Eigen::Vector3d, kNumPoints> targets;
+};
+
+// Solves for q from the start pose q0 (the previous key pose in a motion; clamped into the
+// limits). Deterministic. Throws ph::Error for NaN or absurd targets (farther than twice the
+// arm's reach from the shoulder) and for a non-finite q0.
+IkResult SolveKeyPose(const ArmModel& model, const KeyPoseTargets& targets, const JointVector& q0,
+                      const IkOptions& options, IkWorkspace* workspace);
+IkResult SolveKeyPose(const ArmModel& model, const KeyPoseTargets& targets, const JointVector& q0,
+                      const IkOptions& options);
+
+}  // namespace ph::solver
