@@ -8,5 +8,9 @@ namespace ph::apps {
 // Each function adds one subcommand with its flags and a callback that does the work. The
 // callbacks throw ph::Error on bad input; main prints it and exits non-zero.
 void AddInfoCommand(CLI::App& app);
+void AddRenderObjCommand(CLI::App& app);
+void AddFingeringCommand(CLI::App& app);
+void AddMotionCommand(CLI::App& app);
+void AddMetricsCommand(CLI::App& app);
 
 }  // namespace ph::apps

@@ -14,6 +14,10 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", PH_VERSION);
   app.require_subcommand(1);
   ph::apps::AddInfoCommand(app);
+  ph::apps::AddRenderObjCommand(app);
+  ph::apps::AddFingeringCommand(app);
+  ph::apps::AddMotionCommand(app);
+  ph::apps::AddMetricsCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

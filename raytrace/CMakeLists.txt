@@ -1,3 +1,27 @@
-# Filled by later work; an interface target keeps the link graph whole.
-add_library(ph_raytrace INTERFACE)
-target_link_libraries(ph_raytrace INTERFACE ph_core)
+# The path tracer: Embree BVHs, BSDFs, lights, integrator, film and image output.
+add_library(ph_raytrace
+  bsdf.cpp
+  bsdf_dielectric.cpp
+  bsdf_lobes.cpp
+  camera.cpp
+  display.cpp
+  distribution.cpp
+  embree_device.cpp
+  environment.cpp
+  film.cpp
+  image_io.cpp
+  integrator.cpp
+  light.cpp
+  material.cpp
+  microfacet.cpp
+  obj_loader.cpp
+  render.cpp
+  sampler.cpp
+  scene.cpp
+  texture.cpp
+  vec.cpp
+)
+target_link_libraries(ph_raytrace PUBLIC ph_core
+                      PRIVATE embree PkgConfig::OIIO OpenEXR::OpenEXR PkgConfig::OCIO
+                              Threads::Threads)
+ph_target_defaults(ph_raytrace)

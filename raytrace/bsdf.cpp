@@ -1,0 +1,63 @@
+// The per-hit Bsdf: world ↔ shading frame, and the geometric-normal test against light leaks.
+#include "raytrace/bsdf.h"
+
+namespace ph::raytrace {
+namespace {
+
+template <class... Ts>
+struct Overloaded : Ts... {
+  using Ts::operator()...;
+};
+template <class... Ts>
+Overloaded(Ts...) -> Overloaded<Ts...>;
+
+}  // namespace
+
+Color Bsdf::Eval(const Vec3& wo, const Vec3& wi) const {
+  const Vec3 lo = frame_.ToLocal(wo), li = frame_.ToLocal(wi);
+  if (lo.z == 0) return {};
+  // The geometric normal decides whether wi is reflection or transmission, so interpolated
+  // normals cannot let light through a surface or reflect it from behind.
+  const bool reflect = Dot(wi, ng_) * Dot(wo, ng_) > 0;
+  if (reflect != SameHemisphere(lo, li)) return {};
+  return std::visit([&](const auto& l) { return l.Eval(lo, li); }, lobe_);
+}
+
+float Bsdf::Pdf(const Vec3& wo, const Vec3& wi) const {
+  const Vec3 lo = frame_.ToLocal(wo), li = frame_.ToLocal(wi);
+  if (lo.z == 0) return 0;
+  return std::visit([&](const auto& l) { return l.Pdf(lo, li); }, lobe_);
+}
+
+std::optional<BsdfSample> Bsdf::Sample(const Vec3& wo, float uc, Vec2 u) const {
+  const Vec3 lo = frame_.ToLocal(wo);
+  if (lo.z == 0) return std::nullopt;
+  auto s = std::visit([&](const auto& l) { return l.Sample(lo, uc, u); }, lobe_);
+  if (!s || s->pdf == 0 || IsBlack(s->f) || s->wi.z == 0) return std::nullopt;
+  const Vec3 lw = s->wi;
+  s->wi = frame_.ToWorld(lw);
+  const bool reflect = Dot(s->wi, ng_) * Dot(wo, ng_) > 0;
+  if (reflect != SameHemisphere(lo, lw)) return std::nullopt;
+  return s;
+}
+
+bool Bsdf::IsSpecular() const {
+  return std::visit(
+      Overloaded{
+          [](const DiffuseLobe&) { return false; },
+          [](const ConductorLobe& l) { return l.distrib.EffectivelySmooth(); },
+          [](const DielectricLobe& l) { return l.eta == 1 || l.distrib.EffectivelySmooth(); },
+          [](const ThinDielectricLobe&) { return true; }, [](const CoatedLobe&) { return false; }},
+      lobe_);
+}
+
+Color Bsdf::Albedo() const {
+  return std::visit(Overloaded{[](const DiffuseLobe& l) { return l.r; },
+                               [](const ConductorLobe& l) { return FrConductor(1, l.eta, l.k); },
+                               [](const DielectricLobe&) { return Color(1); },
+                               [](const ThinDielectricLobe&) { return Color(1); },
+                               [](const CoatedLobe& l) { return l.base; }},
+                    lobe_);
+}
+
+}  // namespace ph::raytrace

@@ -1,0 +1,139 @@
+// BSDF lobes (diffuse, GGX conductor and dielectric, clear coat, thin dielectric) and the
+// per-hit Bsdf that places one in the shading frame. Every Sample returns value and pdf and
+// is paired with Eval and Pdf (tested by χ² in tests/raytrace/bsdf_test.cpp).
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <variant>
+
+#include "raytrace/microfacet.h"
+#include "raytrace/vec.h"
+
+namespace ph::raytrace {
+
+enum BsdfFlags : uint8_t {
+  kReflection = 1,
+  kTransmission = 2,
+  kDiffuse = 4,
+  kGlossy = 8,
+  kSpecular = 16,
+};
+
+// A sampled direction: f (1/sr), pdf (1/sr, or the discrete probability of a delta lobe),
+// wi in the same frame as the wo given, and the relative IOR crossed (1 for reflection).
+struct BsdfSample {
+  Color f;
+  Vec3 wi;
+  float pdf = 0;
+  uint8_t flags = 0;
+  float eta = 1;
+  bool IsSpecular() const { return flags & kSpecular; }
+  bool IsTransmission() const { return flags & kTransmission; }
+};
+
+// In all lobes below, wo and wi are unit vectors in the local frame (z = shading normal),
+// `uc` picks a lobe and `u` is a 2-D sample in [0, 1)².
+
+// Lambertian reflection with albedo r, on both sides of the surface.
+struct DiffuseLobe {
+  Color r;
+  Color Eval(const Vec3& wo, const Vec3& wi) const;
+  float Pdf(const Vec3& wo, const Vec3& wi) const;
+  std::optional<BsdfSample> Sample(const Vec3& wo, float uc, Vec2 u) const;
+};
+
+// A rough (or smooth) metal: GGX reflection with the complex Fresnel of eta + i k.
+struct ConductorLobe {
+  TrowbridgeReitz distrib;
+  Color eta, k;
+  Color Eval(const Vec3& wo, const Vec3& wi) const;
+  float Pdf(const Vec3& wo, const Vec3& wi) const;
+  std::optional<BsdfSample> Sample(const Vec3& wo, float uc, Vec2 u) const;
+};
+
+// A rough (or smooth) dielectric interface, reflection and refraction, IOR eta inside over
+// outside (the normal points outside). Radiance transport: transmission scales by 1/eta².
+struct DielectricLobe {
+  TrowbridgeReitz distrib;
+  float eta;
+  Color Eval(const Vec3& wo, const Vec3& wi) const;
+  float Pdf(const Vec3& wo, const Vec3& wi) const;
+  std::optional<BsdfSample> Sample(const Vec3& wo, float uc, Vec2 u) const;
+};
+
+// A thin dielectric sheet (both faces smooth, inter-reflections summed): delta reflection and
+// straight-through transmission (pbrt-v4 §9.5.1).
+struct ThinDielectricLobe {
+  float eta;
+  Color Eval(const Vec3&, const Vec3&) const { return {}; }
+  float Pdf(const Vec3&, const Vec3&) const { return 0; }
+  std::optional<BsdfSample> Sample(const Vec3& wo, float uc, Vec2 u) const;
+};
+
+// A clear coat (GGX dielectric interface of IOR eta) over a Lambertian base of albedo `base`:
+// f = f_coat + (1 − F(θo))(1 − F(θi)) base / (π eta² (1 − base F̄_int)), where F̄_int is the
+// hemispherical average of internal reflection; light bouncing between base and coat is
+// summed as a geometric series, so a white base under a smooth coat conserves energy.
+struct CoatedLobe {
+  TrowbridgeReitz distrib;
+  float eta;
+  Color base;
+  float fbar_internal;  // from InternalFresnelAverage(eta), computed when the material is built
+  Color Eval(const Vec3& wo, const Vec3& wi) const;
+  float Pdf(const Vec3& wo, const Vec3& wi) const;
+  std::optional<BsdfSample> Sample(const Vec3& wo, float uc, Vec2 u) const;
+
+ private:
+  float SpecularProbability(float cos_o) const;
+};
+
+// 2 ∫ F(cos θ, 1/eta) cos θ dcos θ: the cosine-weighted internal reflectance of a coat.
+float InternalFresnelAverage(float eta);
+
+using Lobe =
+    std::variant<DiffuseLobe, ConductorLobe, DielectricLobe, ThinDielectricLobe, CoatedLobe>;
+
+// A lobe in a world-space shading frame, with the geometric normal to stop light leaks.
+class Bsdf {
+ public:
+  Bsdf(const Lobe& lobe, const Frame& shading, const Vec3& ng)
+      : lobe_(lobe), frame_(shading), ng_(ng) {}
+
+  // f(wo, wi) for world directions (both pointing away from the surface), 1/sr.
+  Color Eval(const Vec3& wo, const Vec3& wi) const;
+  float Pdf(const Vec3& wo, const Vec3& wi) const;
+  // wi of the result is in world space.
+  std::optional<BsdfSample> Sample(const Vec3& wo, float uc, Vec2 u) const;
+  // True when every lobe is a delta: light sampling cannot help.
+  bool IsSpecular() const;
+  // Hemispherical reflectance estimate for the albedo AOV (a colour in [0, 1]).
+  Color Albedo() const;
+  const Frame& frame() const { return frame_; }
+
+ private:
+  Lobe lobe_;
+  Frame frame_;
+  Vec3 ng_;
+};
+
+// Uniform and cosine-weighted warps of [0, 1)² with their pdfs.
+Vec2 SampleUniformDisk(Vec2 u);
+Vec3 SampleCosineHemisphere(Vec2 u);
+inline float CosineHemispherePdf(float cos_theta) {
+  return cos_theta * kInvPi;
+}
+Vec3 SampleUniformSphere(Vec2 u);
+inline float UniformSpherePdf() {
+  return 1 / (4 * kPi);
+}
+// Uniform direction in the cone of half-angle acos(cos_max) about +z.
+Vec3 SampleUniformCone(Vec2 u, float cos_max);
+inline float UniformConePdf(float cos_max) {
+  return 1 / (2 * kPi * (1 - cos_max));
+}
+inline float PowerHeuristic(float f, float g) {
+  return f * f == 0 ? 0 : (f * f) / (f * f + g * g);
+}
+
+}  // namespace ph::raytrace

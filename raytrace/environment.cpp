@@ -1,0 +1,169 @@
+// Environment lights: uniform, gradient and equirectangular maps, importance-sampled by a
+// table of radiance × sin θ over the sphere.
+#include <OpenImageIO/imageio.h>
+
+#include <functional>
+
+#include "core/error.h"
+#include "raytrace/bsdf.h"
+#include "raytrace/light.h"
+
+namespace ph::raytrace {
+
+Vec2 DirectionToEquirect(const Vec3& d) {
+  const float phi = std::atan2(d.x, -d.z);  // 0 looking along −z
+  const float theta = std::acos(std::clamp(d.y, -1.0f, 1.0f));
+  float u = phi / (2 * kPi) + 0.5f;
+  if (u >= 1) u -= 1;
+  return {u, std::min(theta / kPi, 0x1.fffffep-1f)};
+}
+
+Vec3 EquirectToDirection(Vec2 uv) {
+  const float phi = (uv.x - 0.5f) * 2 * kPi;
+  const float theta = uv.y * kPi;
+  const float s = std::sin(theta);
+  return {s * std::sin(phi), std::cos(theta), -s * std::cos(phi)};
+}
+
+namespace {
+
+class UniformEnvironment final : public Light {
+ public:
+  explicit UniformEnvironment(const Color& l) : l_(l) {}
+  std::optional<LightSample> Sample(const Vec3&, Vec2 u) const override {
+    return LightSample{l_, SampleUniformSphere(u), 1e30f, UniformSpherePdf(), false};
+  }
+  float Pdf(const Vec3&, const Vec3&, const LightHit&) const override { return UniformSpherePdf(); }
+  Color Le(const Vec3&, const LightHit&) const override { return l_; }
+  bool IsInfinite() const override { return true; }
+
+ private:
+  Color l_;
+};
+
+// Any environment given by a radiance function, sampled through a tabulated distribution.
+// The table holds the maximum over each cell's corners and centre, so the pdf is positive
+// wherever the radiance is.
+class TabulatedEnvironment final : public Light {
+ public:
+  TabulatedEnvironment(std::function<Color(const Vec3&)> radiance, int nx, int ny)
+      : radiance_(std::move(radiance)), distrib_(Table(radiance_, nx, ny), nx, ny) {}
+
+  std::optional<LightSample> Sample(const Vec3&, Vec2 u) const override {
+    float map_pdf;
+    const Vec2 uv = distrib_.Sample(u, &map_pdf);
+    const float sin_theta = std::sin(uv.y * kPi);
+    if (map_pdf == 0 || sin_theta == 0) return std::nullopt;
+    const Vec3 wi = EquirectToDirection(uv);
+    return LightSample{radiance_(wi), wi, 1e30f, map_pdf / (2 * kPi * kPi * sin_theta), false};
+  }
+  float Pdf(const Vec3&, const Vec3& wi, const LightHit&) const override {
+    const Vec2 uv = DirectionToEquirect(wi);
+    const float sin_theta = std::sin(uv.y * kPi);
+    if (sin_theta == 0) return 0;
+    return distrib_.Pdf(uv) / (2 * kPi * kPi * sin_theta);
+  }
+  Color Le(const Vec3& wi, const LightHit&) const override { return radiance_(wi); }
+  bool IsInfinite() const override { return true; }
+
+ private:
+  static std::vector<float> Table(const std::function<Color(const Vec3&)>& f, int nx, int ny) {
+    std::vector<float> t(static_cast<size_t>(nx) * ny);
+    for (int y = 0; y < ny; ++y) {
+      const float sin_theta = std::sin((y + 0.5f) / ny * kPi);
+      for (int x = 0; x < nx; ++x) {
+        float m = 0;
+        for (float dy : {0.0f, 0.5f, 1.0f}) {
+          for (float dx : {0.0f, 0.5f, 1.0f}) {
+            const Vec2 uv{(x + dx) / nx, std::min((y + dy) / ny, 0.99999f)};
+            m = std::max(m, Luminance(f(EquirectToDirection(uv))));
+          }
+        }
+        // A floor keeps every direction reachable when the map has black regions.
+        t[static_cast<size_t>(y) * nx + x] = (m + 1e-4f) * sin_theta;
+      }
+    }
+    return t;
+  }
+  std::function<Color(const Vec3&)> radiance_;
+  Distribution2D distrib_;
+};
+
+struct MapData {
+  int w, h;
+  std::vector<Color> rgb;
+  float scale;
+  Color Lookup(const Vec3& d) const {
+    const Vec2 uv = DirectionToEquirect(d);
+    const float x = uv.x * w - 0.5f, y = uv.y * h - 0.5f;
+    const int x0 = static_cast<int>(std::floor(x)), y0 = static_cast<int>(std::floor(y));
+    const float fx = x - x0, fy = y - y0;
+    auto at = [&](int xi, int yi) -> const Color& {
+      xi = ((xi % w) + w) % w;
+      yi = std::clamp(yi, 0, h - 1);
+      return rgb[static_cast<size_t>(yi) * w + xi];
+    };
+    return scale * ((1 - fx) * (1 - fy) * at(x0, y0) + fx * (1 - fy) * at(x0 + 1, y0) +
+                    (1 - fx) * fy * at(x0, y0 + 1) + fx * fy * at(x0 + 1, y0 + 1));
+  }
+};
+
+}  // namespace
+
+std::unique_ptr<Light> MakeUniformEnvironment(const Color& radiance) {
+  if (!IsFinite(radiance) || MinComponent(radiance) < 0) {
+    throw Error("environment: radiance must be finite and non-negative");
+  }
+  return std::make_unique<UniformEnvironment>(radiance);
+}
+
+std::unique_ptr<Light> MakeGradientEnvironment(const Color& zenith, const Color& horizon,
+                                               const Color& ground) {
+  for (const Color& c : {zenith, horizon, ground}) {
+    if (!IsFinite(c) || MinComponent(c) < 0) {
+      throw Error("gradient environment: colours must be finite and non-negative");
+    }
+  }
+  auto f = [=](const Vec3& d) {
+    if (d.y < 0) return Lerp(std::min(1.0f, -d.y * 4), horizon, ground);
+    return Lerp(std::sqrt(d.y), horizon, zenith);
+  };
+  return std::make_unique<TabulatedEnvironment>(f, 64, 32);
+}
+
+std::unique_ptr<Light> MakeEnvironmentMap(int width, int height, std::vector<Color> rgb,
+                                          float scale) {
+  if (width <= 0 || height <= 0 || rgb.size() != static_cast<size_t>(width) * height) {
+    throw Error("environment map: needs width × height texels");
+  }
+  if (!(scale >= 0) || !std::isfinite(scale)) throw Error("environment map: bad scale");
+  for (Color& c : rgb) {
+    if (!IsFinite(c)) c = Color(0);
+    c = Max(c, Color(0));
+  }
+  auto data = std::make_shared<MapData>(MapData{width, height, std::move(rgb), scale});
+  // Sample at the map's resolution, capped so the tables stay small.
+  const int nx = std::min(width, 1024), ny = std::min(height, 512);
+  return std::make_unique<TabulatedEnvironment>([data](const Vec3& d) { return data->Lookup(d); },
+                                                nx, ny);
+}
+
+std::unique_ptr<Light> LoadEnvironmentMap(const std::string& path, float scale) {
+  auto in = OIIO::ImageInput::open(path);
+  if (!in)
+    throw Error(SourceLocation{path}, "cannot read the environment map: " + OIIO::geterror());
+  const OIIO::ImageSpec& spec = in->spec();
+  const int w = spec.width, h = spec.height, nc = spec.nchannels;
+  std::vector<float> px(static_cast<size_t>(w) * h * nc);
+  if (!in->read_image(0, 0, 0, nc, OIIO::TypeDesc::FLOAT, px.data())) {
+    throw Error(SourceLocation{path}, "cannot read the environment map: " + in->geterror());
+  }
+  std::vector<Color> rgb(static_cast<size_t>(w) * h);
+  for (size_t i = 0; i < rgb.size(); ++i) {
+    const float* p = &px[i * nc];
+    rgb[i] = Color(p[0], p[nc > 1 ? 1 : 0], p[nc > 2 ? 2 : 0]);
+  }
+  return MakeEnvironmentMap(w, h, std::move(rgb), scale);
+}
+
+}  // namespace ph::raytrace

@@ -1,0 +1,150 @@
+// EXR and PNG output through OpenImageIO, written to a temporary name and renamed.
+#include "raytrace/image_io.h"
+
+#include <OpenImageIO/imageio.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <system_error>
+
+#include "core/error.h"
+
+namespace ph::raytrace {
+namespace {
+
+namespace fs = std::filesystem;
+
+void WriteThenRename(const std::string& path, const OIIO::ImageSpec& spec, OIIO::TypeDesc data_type,
+                     const void* data) {
+  const std::string tmp = TemporaryPathFor(path);
+  {
+    auto out = OIIO::ImageOutput::create(tmp);
+    if (!out) throw Error(SourceLocation{path}, "no image writer: " + OIIO::geterror());
+    if (!out->open(tmp, spec) || !out->write_image(data_type, data) || !out->close()) {
+      const std::string why = out->geterror();
+      std::error_code ec;
+      fs::remove(tmp, ec);
+      throw Error(SourceLocation{path}, "cannot write the image: " + why);
+    }
+  }
+  std::error_code ec;
+  fs::rename(tmp, path, ec);
+  if (ec) {
+    fs::remove(tmp, ec);
+    throw Error(SourceLocation{path}, "cannot rename the finished image into place");
+  }
+}
+
+// OpenEXR stores matrices for row vectors (p' = p M): the transpose of ours.
+void SetMatrix(OIIO::ImageSpec* spec, const char* name, const float m[16]) {
+  float t[16];
+  for (int i = 0; i < 4; ++i) {
+    for (int j = 0; j < 4; ++j)
+      t[4 * j + i] = m[4 * i + j];
+  }
+  spec->attribute(name, OIIO::TypeMatrix44, t);
+}
+
+}  // namespace
+
+std::string TemporaryPathFor(const std::string& path) {
+  const fs::path p(path);
+  const std::string name =
+      "." + p.stem().string() + ".tmp" + std::to_string(getpid()) + p.extension().string();
+  return (p.parent_path() / name).string();
+}
+
+void WriteExr(const std::string& path, const Film& film, const ExrMetadata& meta) {
+  const int nc = 12;
+  OIIO::ImageSpec spec(film.width, film.height, nc, OIIO::TypeDesc::FLOAT);
+  spec.channelnames = {"R",   "G",   "B",   "albedo.R", "albedo.G",  "albedo.B",
+                       "N.X", "N.Y", "N.Z", "depth.Z",  "id.object", "id.material"};
+  spec.channelformats.assign(nc, OIIO::TypeDesc::FLOAT);
+  for (int c = 0; c < 3; ++c)
+    spec.channelformats[c] = OIIO::TypeDesc::HALF;
+  spec.attribute("compression", "zip");
+  // Rec.709 primaries, D65 white: red, green, blue, white (x, y).
+  const float chroma[8] = {0.64f, 0.33f, 0.30f, 0.60f, 0.15f, 0.06f, 0.3127f, 0.3290f};
+  spec.attribute("chromaticities", OIIO::TypeDesc(OIIO::TypeDesc::FLOAT, 8), chroma);
+  // 24 → 24/1; NTSC rates such as 23.976 → 24000/1001.
+  const double f = meta.frames_per_second;
+  int fps[2] = {static_cast<int>(std::lround(f)), 1};
+  if (std::abs(f - fps[0]) > 1e-3) {
+    fps[0] = static_cast<int>(std::lround(f * 1.001)) * 1000;
+    fps[1] = 1001;
+    if (std::abs(fps[0] / 1001.0 - f) > 1e-3) {
+      fps[0] = static_cast<int>(std::lround(f * 1000));
+      fps[1] = 1000;
+    }
+  }
+  spec.attribute("FramesPerSecond", OIIO::TypeRational, fps);
+  if (meta.camera) {
+    float m[16];
+    meta.camera->WorldToCamera(m);
+    SetMatrix(&spec, "worldToCamera", m);
+    meta.camera->WorldToNdc(m);
+    SetMatrix(&spec, "worldToNDC", m);
+  }
+  spec.attribute("pianohands:spp", meta.spp);
+  spec.attribute("pianohands:seed", static_cast<int>(meta.seed));
+  spec.attribute("pianohands:version", meta.version);
+  spec.attribute("pianohands:renderTimeSeconds", static_cast<float>(meta.render_seconds));
+  spec.attribute("pianohands:nonFiniteSamples", static_cast<int>(meta.non_finite));
+
+  std::vector<float> data(static_cast<size_t>(film.width) * film.height * nc);
+  for (size_t i = 0; i < film.beauty.size(); ++i) {
+    float* px = &data[i * nc];
+    // Half overflows at 65504; clamp so no Inf reaches the file.
+    for (int c = 0; c < 3; ++c)
+      px[c] = std::min(film.beauty[i][c], 65000.0f);
+    for (int c = 0; c < 3; ++c)
+      px[3 + c] = film.albedo[i][c];
+    for (int c = 0; c < 3; ++c)
+      px[6 + c] = film.normal[i][c];
+    px[9] = film.depth[i];
+    px[10] = film.object_id[i];
+    px[11] = film.material_id[i];
+  }
+  WriteThenRename(path, spec, OIIO::TypeDesc::FLOAT, data.data());
+}
+
+void WriteRgbExr(const std::string& path, int width, int height, const std::vector<Color>& rgb) {
+  if (rgb.size() != static_cast<size_t>(width) * height) {
+    throw Error(SourceLocation{path}, "EXR data does not match its size");
+  }
+  OIIO::ImageSpec spec(width, height, 3, OIIO::TypeDesc::HALF);
+  spec.attribute("compression", "zip");
+  WriteThenRename(path, spec, OIIO::TypeDesc::FLOAT, rgb.data());
+}
+
+void WritePng(const std::string& path, int width, int height, const std::vector<uint8_t>& rgb) {
+  if (rgb.size() != static_cast<size_t>(width) * height * 3) {
+    throw Error(SourceLocation{path}, "PNG data does not match its size");
+  }
+  OIIO::ImageSpec spec(width, height, 3, OIIO::TypeDesc::UINT8);
+  spec.attribute("oiio:ColorSpace", "sRGB");
+  WriteThenRename(path, spec, OIIO::TypeDesc::UINT8, rgb.data());
+}
+
+std::vector<Color> ReadRgb(const std::string& path, int* width, int* height) {
+  auto in = OIIO::ImageInput::open(path);
+  if (!in) throw Error(SourceLocation{path}, "cannot read the image: " + OIIO::geterror());
+  const OIIO::ImageSpec& spec = in->spec();
+  const int nc = spec.nchannels;
+  std::vector<float> px(static_cast<size_t>(spec.width) * spec.height * nc);
+  if (!in->read_image(0, 0, 0, nc, OIIO::TypeDesc::FLOAT, px.data())) {
+    throw Error(SourceLocation{path}, "cannot read the image: " + in->geterror());
+  }
+  *width = spec.width;
+  *height = spec.height;
+  const int r = std::max(0, spec.channelindex("R")), g = std::max(0, spec.channelindex("G")),
+            b = std::max(0, spec.channelindex("B"));
+  std::vector<Color> out(static_cast<size_t>(spec.width) * spec.height);
+  for (size_t i = 0; i < out.size(); ++i) {
+    out[i] = {px[i * nc + r], px[i * nc + (nc > 1 ? g : r)], px[i * nc + (nc > 2 ? b : r)]};
+  }
+  return out;
+}
+
+}  // namespace ph::raytrace

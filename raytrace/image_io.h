@@ -1,0 +1,42 @@
+// Image files through OpenImageIO: the multi-layer EXR (beauty + AOVs + metadata) and 8-bit
+// PNG, each written under a temporary name and renamed when complete.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "raytrace/camera.h"
+#include "raytrace/film.h"
+
+namespace ph::raytrace {
+
+struct ExrMetadata {
+  int spp = 0;
+  uint32_t seed = 0;
+  std::string version;
+  double render_seconds = 0;
+  double frames_per_second = 24;
+  uint64_t non_finite = 0;
+  const Camera* camera = nullptr;  // camera matrices are written when given
+};
+
+// Writes beauty (half R, G, B) and the AOVs (float albedo.R/G/B, N.X/Y/Z, depth.Z,
+// id.object, id.material) into one EXR with standard chromaticities, FramesPerSecond,
+// worldToCamera/worldToNDC and our pianohands:* attributes. Throws ph::Error on failure.
+void WriteExr(const std::string& path, const Film& film, const ExrMetadata& meta);
+
+// Writes linear RGB (rows from the top) as a small half-float EXR: golden images.
+void WriteRgbExr(const std::string& path, int width, int height, const std::vector<Color>& rgb);
+
+// Writes width × height × 3 bytes (sRGB-encoded RGB, rows from the top) as a PNG.
+void WritePng(const std::string& path, int width, int height, const std::vector<uint8_t>& rgb);
+
+// Reads the R, G, B channels of any image as linear floats (no colour conversion); for
+// tests and golden images. Throws ph::Error when the file cannot be read.
+std::vector<Color> ReadRgb(const std::string& path, int* width, int* height);
+
+// The temporary name a file is written under before the rename: same folder and extension.
+std::string TemporaryPathFor(const std::string& path);
+
+}  // namespace ph::raytrace

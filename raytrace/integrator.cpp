@@ -1,0 +1,135 @@
+// The path tracer's inner loop (pbrt-v4's PathIntegrator, §13.4, with power-heuristic MIS).
+#include "raytrace/integrator.h"
+
+#include <limits>
+
+namespace ph::raytrace {
+namespace {
+
+constexpr float kFar = 1e30f;
+
+struct LightRayHit {
+  int light = -1;
+  LightHit hit;
+};
+
+// The nearest analytic light (rectangle, disc) along the ray before tmax.
+LightRayHit NearestLight(const Scene& scene, const Ray& ray, float tmax) {
+  LightRayHit best;
+  for (const int i : scene.analytic_lights()) {
+    if (auto h = scene.lights()[i]->Intersect(ray.o, ray.d, tmax)) {
+      tmax = h->t;
+      best = {i, *h};
+    }
+  }
+  return best;
+}
+
+// True when something, geometry or another light's body, blocks the shadow ray.
+bool ShadowBlocked(const Scene& scene, const Ray& ray, int target_light) {
+  for (const int i : scene.analytic_lights()) {
+    if (i != target_light && scene.lights()[i]->Intersect(ray.o, ray.d, ray.tmax)) return true;
+  }
+  return scene.Occluded(ray);
+}
+
+}  // namespace
+
+Color TracePath(const Scene& scene, Ray ray, Sampler& sampler, const PathOptions& options,
+                FirstHit* first, RayCounts* counts) {
+  RayCounts local_counts;
+  if (!counts) counts = &local_counts;
+  const auto& lights = scene.lights();
+  const int num_lights = static_cast<int>(lights.size());
+  const float select_pdf = num_lights > 0 ? 1.0f / num_lights : 0;
+
+  Color radiance(0), beta(1);
+  float eta_scale = 1;
+  // The camera ray takes emission at full weight, as a specular bounce would.
+  bool specular = true;
+  float prev_pdf = 0;
+  Vec3 prev_p;
+
+  for (int segments = 1;; ++segments) {
+    // Find the nearest surface or analytic light along the ray.
+    ++counts->extension;
+    const auto hit = scene.Intersect(ray);
+    const LightRayHit light_hit = NearestLight(scene, ray, hit ? hit->t : kFar);
+
+    // Emitters seen by this segment, weighted against light sampling of the previous vertex.
+    auto add_emission = [&](const Light& light, const Color& le, const LightHit& lh) {
+      if (IsBlack(le)) return;
+      float w = 1;
+      if (!specular) w = PowerHeuristic(prev_pdf, select_pdf * light.Pdf(prev_p, ray.d, lh));
+      radiance += beta * le * w;
+    };
+    if (light_hit.light >= 0) {
+      const Light& light = *lights[light_hit.light];
+      add_emission(light, light.Le(ray.d, light_hit.hit), light_hit.hit);
+      break;  // a softbox is opaque
+    }
+    if (!hit) {
+      for (const Light* light : scene.infinite_lights()) {
+        add_emission(*light, light->Le(ray.d, {}), {});
+      }
+      break;
+    }
+    const Material& material = scene.material(hit->material);
+    if (hit->light >= 0) {
+      const LightHit lh{hit->t, hit->p, hit->ng};
+      add_emission(*lights[hit->light], lights[hit->light]->Le(ray.d, lh), lh);
+    }
+    if (segments >= options.max_depth) break;
+
+    // The BSDF at the hit.
+    const Bsdf bsdf(material.MakeLobe(TextureContext{hit->p, hit->uv}), Frame::FromZ(hit->ns),
+                    hit->ng);
+    const Vec3 wo = -ray.d;
+    if (first && segments == 1) {
+      *first = FirstHit{true, hit->p, hit->ns, bsdf.Albedo(), hit->object, hit->material};
+    }
+
+    // Next-event estimation: one light, chosen uniformly, MIS-weighted against the BSDF.
+    if (!bsdf.IsSpecular() && num_lights > 0) {
+      const int li = std::min(static_cast<int>(sampler.Get1D() * num_lights), num_lights - 1);
+      const Light& light = *lights[li];
+      const auto ls = light.Sample(hit->p, sampler.Get2D());
+      if (ls && !IsBlack(ls->L) && ls->pdf > 0) {
+        const Color f = bsdf.Eval(wo, ls->wi) * AbsDot(ls->wi, hit->ns);
+        if (!IsBlack(f)) {
+          // Stop short of area lights: mesh emitters are in the BVH themselves.
+          const float tmax = ls->distance >= kFar ? kFar : ls->distance * (1 - 1e-4f);
+          const Ray shadow{OffsetRayOrigin(hit->p, hit->ng, ls->wi), ls->wi, tmax};
+          ++counts->shadow;
+          if (!ShadowBlocked(scene, shadow, li)) {
+            const float light_pdf = select_pdf * ls->pdf;
+            const float w = ls->delta ? 1 : PowerHeuristic(light_pdf, bsdf.Pdf(wo, ls->wi));
+            radiance += beta * f * ls->L * (w / light_pdf);
+          }
+        }
+      }
+    }
+
+    // Continue the path by sampling the BSDF.
+    const float uc = sampler.Get1D();
+    const auto bs = bsdf.Sample(wo, uc, sampler.Get2D());
+    if (!bs) break;
+    beta *= bs->f * (AbsDot(bs->wi, hit->ns) / bs->pdf);
+    specular = bs->IsSpecular();
+    prev_pdf = bs->pdf;
+    prev_p = hit->p;
+    if (bs->IsTransmission()) eta_scale *= bs->eta * bs->eta;
+    ray = Ray{OffsetRayOrigin(hit->p, hit->ng, bs->wi), bs->wi, kFar};
+
+    // Russian roulette on the throughput without the radiance scaling of refraction.
+    const float rr = MaxComponent(beta * eta_scale);
+    if (segments >= options.rr_min_depth && rr < 1) {
+      const float q = std::max(0.0f, 1 - rr);
+      if (sampler.Get1D() < q) break;
+      beta /= 1 - q;
+    }
+  }
+  return radiance;
+}
+
+}  // namespace ph::raytrace

@@ -1,0 +1,39 @@
+// Unidirectional path tracing with next-event estimation and MIS for every light.
+#pragma once
+
+#include <cstdint>
+
+#include "raytrace/sampler.h"
+#include "raytrace/scene.h"
+
+namespace ph::raytrace {
+
+struct PathOptions {
+  // Longest path, in segments from the camera: 1 sees emitters only, 2 adds direct light.
+  int max_depth = 8;
+  // Russian roulette starts after this many segments.
+  int rr_min_depth = 3;
+};
+
+// What the first hit of a camera path was, for the AOVs.
+struct FirstHit {
+  bool hit = false;
+  Vec3 p;       // W, m
+  Vec3 normal;  // unit shading normal, W
+  Color albedo;
+  int object = -1;
+  int material = -1;
+};
+
+// Rays traced, for the benchmark's rays-per-second figure.
+struct RayCounts {
+  uint64_t extension = 0;  // closest-hit rays, camera rays included
+  uint64_t shadow = 0;
+};
+
+// Radiance arriving along `ray` (W/(m²·sr), linear RGB); `first` and `counts` may be null.
+// The sampler's dimensions are consumed in path order, so equal inputs give equal results.
+Color TracePath(const Scene& scene, Ray ray, Sampler& sampler, const PathOptions& options,
+                FirstHit* first, RayCounts* counts);
+
+}  // namespace ph::raytrace

@@ -1,0 +1,111 @@
+// GGX distribution, masking, visible-normal sampling and the Fresnel equations.
+#include "raytrace/microfacet.h"
+
+#include <complex>
+
+namespace ph::raytrace {
+
+bool Refract(const Vec3& wi, Vec3 n, float eta, float* etap, Vec3* wt) {
+  float cos_i = Dot(n, wi);
+  if (cos_i < 0) {
+    eta = 1 / eta;
+    cos_i = -cos_i;
+    n = -n;
+  }
+  const float sin2_i = std::max(0.0f, 1 - cos_i * cos_i);
+  const float sin2_t = sin2_i / (eta * eta);
+  if (sin2_t >= 1) return false;
+  const float cos_t = std::sqrt(1 - sin2_t);
+  *wt = -wi / eta + (cos_i / eta - cos_t) * n;
+  *etap = eta;
+  return true;
+}
+
+float FrDielectric(float cos_i, float eta) {
+  cos_i = std::clamp(cos_i, -1.0f, 1.0f);
+  if (cos_i < 0) {
+    eta = 1 / eta;
+    cos_i = -cos_i;
+  }
+  const float sin2_t = (1 - cos_i * cos_i) / (eta * eta);
+  if (sin2_t >= 1) return 1;
+  const float cos_t = std::sqrt(std::max(0.0f, 1 - sin2_t));
+  const float r_parl = (eta * cos_i - cos_t) / (eta * cos_i + cos_t);
+  const float r_perp = (cos_i - eta * cos_t) / (cos_i + eta * cos_t);
+  return (r_parl * r_parl + r_perp * r_perp) / 2;
+}
+
+namespace {
+
+float FrComplex(float cos_i, std::complex<float> eta) {
+  using C = std::complex<float>;
+  cos_i = std::clamp(cos_i, 0.0f, 1.0f);
+  const float sin2_i = 1 - cos_i * cos_i;
+  const C sin2_t = sin2_i / (eta * eta);
+  const C cos_t = std::sqrt(C(1) - sin2_t);
+  const C r_parl = (eta * cos_i - cos_t) / (eta * cos_i + cos_t);
+  const C r_perp = (cos_i - eta * cos_t) / (cos_i + eta * cos_t);
+  return (std::norm(r_parl) + std::norm(r_perp)) / 2;
+}
+
+}  // namespace
+
+Color FrConductor(float cos_i, const Color& eta, const Color& k) {
+  return {FrComplex(cos_i, {eta.x, k.x}), FrComplex(cos_i, {eta.y, k.y}),
+          FrComplex(cos_i, {eta.z, k.z})};
+}
+
+float TrowbridgeReitz::D(const Vec3& wm) const {
+  const float cos2 = wm.z * wm.z;
+  const float sin2 = std::max(0.0f, 1 - cos2);
+  if (cos2 <= 0) return 0;
+  const float tan2 = sin2 / cos2;
+  const float cos4 = cos2 * cos2;
+  if (cos4 < 1e-16f) return 0;
+  float cos_phi = 1, sin_phi = 0;
+  if (sin2 > 0) {
+    const float sin_theta = std::sqrt(sin2);
+    cos_phi = std::clamp(wm.x / sin_theta, -1.0f, 1.0f);
+    sin_phi = std::clamp(wm.y / sin_theta, -1.0f, 1.0f);
+  }
+  const float e = tan2 * (cos_phi * cos_phi / (ax_ * ax_) + sin_phi * sin_phi / (ay_ * ay_));
+  return 1 / (kPi * ax_ * ay_ * cos4 * (1 + e) * (1 + e));
+}
+
+float TrowbridgeReitz::Lambda(const Vec3& w) const {
+  const float cos2 = w.z * w.z;
+  const float sin2 = std::max(0.0f, 1 - cos2);
+  if (cos2 <= 0) return 1e30f;
+  const float tan2 = sin2 / cos2;
+  float cos_phi = 1, sin_phi = 0;
+  if (sin2 > 0) {
+    const float sin_theta = std::sqrt(sin2);
+    cos_phi = std::clamp(w.x / sin_theta, -1.0f, 1.0f);
+    sin_phi = std::clamp(w.y / sin_theta, -1.0f, 1.0f);
+  }
+  const float alpha2 = cos_phi * cos_phi * ax_ * ax_ + sin_phi * sin_phi * ay_ * ay_;
+  return (std::sqrt(1 + alpha2 * tan2) - 1) / 2;
+}
+
+Vec3 TrowbridgeReitz::SampleWm(const Vec3& w, Vec2 u) const {
+  // Stretch the view direction to the hemisphere configuration.
+  Vec3 wh = Normalize(Vec3(ax_ * w.x, ay_ * w.y, w.z));
+  if (wh.z < 0) wh = -wh;
+  // An orthonormal basis around it.
+  const Vec3 t1 = wh.z < 0.99999f ? Normalize(Cross(Vec3(0, 0, 1), wh)) : Vec3(1, 0, 0);
+  const Vec3 t2 = Cross(wh, t1);
+  // A point on the unit disc, warped to the projected visible hemisphere.
+  const float r = std::sqrt(u.x);
+  const float phi = 2 * kPi * u.y;
+  float px = r * std::cos(phi);
+  float py = r * std::sin(phi);
+  const float h = std::sqrt(std::max(0.0f, 1 - px * px));
+  const float s = (1 + wh.z) / 2;
+  py = (1 - s) * h + s * py;
+  const float pz = std::sqrt(std::max(0.0f, 1 - px * px - py * py));
+  const Vec3 nh = px * t1 + py * t2 + pz * wh;
+  // Unstretch back to the ellipsoid configuration.
+  return Normalize(Vec3(ax_ * nh.x, ay_ * nh.y, std::max(1e-6f, nh.z)));
+}
+
+}  // namespace ph::raytrace

@@ -1,0 +1,210 @@
+// Scene assembly, Embree BVH building and refitting, and turning hits into surface data.
+#include "raytrace/scene.h"
+
+#include <bit>
+#include <cstring>
+
+#include "core/check.h"
+#include "core/error.h"
+
+namespace ph::raytrace {
+
+Vec3 OffsetRayOrigin(const Vec3& p, const Vec3& ng_in, const Vec3& dir) {
+  constexpr float kOrigin = 1.0f / 32, kFloatScale = 1.0f / 65536, kIntScale = 256;
+  const Vec3 n = Dot(ng_in, dir) < 0 ? -ng_in : ng_in;
+  Vec3 out;
+  for (int i = 0; i < 3; ++i) {
+    const int of = static_cast<int>(kIntScale * n[i]);
+    const int32_t bits = std::bit_cast<int32_t>(p[i]) + (p[i] < 0 ? -of : of);
+    const float pi = std::bit_cast<float>(bits);
+    out[i] = std::abs(p[i]) < kOrigin ? p[i] + kFloatScale * n[i] : pi;
+  }
+  return out;
+}
+
+Scene::Scene(const DeviceOptions& device)
+    : device_(std::make_unique<EmbreeDevice>(device)),
+      top_(std::make_unique<EmbreeScene>(*device_, false)) {}
+
+Scene::~Scene() {
+  // BVHs before the device that owns them.
+  top_.reset();
+  for (auto& m : meshes_)
+    m.own.reset();
+}
+
+int Scene::AddMaterial(const Material& m) {
+  materials_.push_back(m);
+  return static_cast<int>(materials_.size()) - 1;
+}
+
+void Scene::Validate(const TriangleMesh& mesh) const {
+  const size_t n = mesh.positions.size();
+  if (mesh.indices.empty() || mesh.indices.size() % 3 != 0) {
+    throw Error("mesh: needs a multiple of three indices, and at least one triangle");
+  }
+  if (!mesh.normals.empty() && mesh.normals.size() != n) throw Error("mesh: normal count");
+  if (!mesh.uvs.empty() && mesh.uvs.size() != n) throw Error("mesh: uv count");
+  for (uint32_t i : mesh.indices) {
+    if (i >= n) throw Error("mesh: index " + std::to_string(i) + " out of range");
+  }
+  for (const Vec3& p : mesh.positions) {
+    if (!IsFinite(p)) throw Error("mesh: non-finite vertex position");
+  }
+  if (mesh.material < 0 || mesh.material >= static_cast<int>(materials_.size())) {
+    throw Error("mesh: material " + std::to_string(mesh.material) + " does not exist");
+  }
+}
+
+int Scene::AddMesh(TriangleMesh mesh) {
+  Validate(mesh);
+  MeshEntry e;
+  const BuildQuality q = mesh.deformable ? BuildQuality::kRefit : BuildQuality::kMedium;
+  if (mesh.deformable) top_->SetDynamic();
+  e.geometry = top_->AddTriangles(mesh.positions, mesh.indices, q);
+  e.mesh = std::move(mesh);
+  meshes_.push_back(std::move(e));
+  top_geometries_.push_back({false, static_cast<int>(meshes_.size()) - 1});
+  PH_CHECK(top_geometries_.size() == meshes_.back().geometry + 1);
+  return static_cast<int>(meshes_.size()) - 1;
+}
+
+int Scene::AddPrototype(TriangleMesh mesh) {
+  Validate(mesh);
+  MeshEntry e;
+  e.prototype = true;
+  e.own = std::make_unique<EmbreeScene>(*device_, mesh.deformable);
+  e.geometry = e.own->AddTriangles(mesh.positions, mesh.indices,
+                                   mesh.deformable ? BuildQuality::kRefit : BuildQuality::kHigh);
+  e.own->Commit();
+  e.mesh = std::move(mesh);
+  meshes_.push_back(std::move(e));
+  return static_cast<int>(meshes_.size()) - 1;
+}
+
+int Scene::AddInstance(int mesh, const Transform& X_WM, int material) {
+  if (mesh < 0 || mesh >= static_cast<int>(meshes_.size()) || !meshes_[mesh].prototype) {
+    throw Error("instance: mesh " + std::to_string(mesh) + " is not a prototype");
+  }
+  if (material >= static_cast<int>(materials_.size())) throw Error("instance: bad material");
+  InstanceEntry e{mesh, material < 0 ? meshes_[mesh].mesh.material : material, X_WM,
+                  X_WM.Inverse()};
+  e.geometry = top_->AddInstance(*meshes_[mesh].own, X_WM);
+  instances_.push_back(e);
+  top_geometries_.push_back({true, static_cast<int>(instances_.size()) - 1});
+  return static_cast<int>(instances_.size()) - 1;
+}
+
+void Scene::SetInstanceTransform(int instance, const Transform& X_WM) {
+  PH_CHECK(instance >= 0 && instance < static_cast<int>(instances_.size()));
+  InstanceEntry& e = instances_[instance];
+  e.X_WM = X_WM;
+  e.X_MW = X_WM.Inverse();
+  top_->SetInstanceTransform(e.geometry, X_WM);
+}
+
+void Scene::UpdateMesh(int mesh, std::vector<Vec3> positions, std::vector<Vec3> normals) {
+  PH_CHECK(mesh >= 0 && mesh < static_cast<int>(meshes_.size()));
+  MeshEntry& e = meshes_[mesh];
+  if (!e.mesh.deformable) throw Error("mesh " + std::to_string(mesh) + " is not deformable");
+  if (positions.size() != e.mesh.positions.size() ||
+      (!normals.empty() && normals.size() != positions.size())) {
+    throw Error("mesh update: the vertex count must stay the same");
+  }
+  e.mesh.positions = std::move(positions);
+  if (!normals.empty()) e.mesh.normals = std::move(normals);
+  EmbreeScene& holder = e.prototype ? *e.own : *top_;
+  holder.UpdateVertices(e.geometry, e.mesh.positions);
+  if (e.prototype) e.own->Commit();
+}
+
+void Scene::AddLight(std::unique_ptr<Light> light) {
+  PH_CHECK(light != nullptr);
+  // User lights come first; emissive-mesh lights are rebuilt after them at each Commit.
+  lights_.insert(lights_.begin() + static_cast<long>(user_lights_), std::move(light));
+  ++user_lights_;
+}
+
+void Scene::BuildMeshLights() {
+  lights_.resize(user_lights_);
+  mesh_light_.assign(meshes_.size(), -1);
+  for (size_t i = 0; i < meshes_.size(); ++i) {
+    const MeshEntry& e = meshes_[i];
+    // Emissive prototypes would need one light per instance; world meshes cover the need.
+    if (e.prototype || !materials_[e.mesh.material].IsEmissive()) continue;
+    mesh_light_[i] = static_cast<int>(lights_.size());
+    lights_.push_back(MakeMeshLight(e.mesh.positions, e.mesh.normals, e.mesh.indices,
+                                    materials_[e.mesh.material].emission()));
+  }
+  infinite_.clear();
+  analytic_.clear();
+  for (size_t i = 0; i < lights_.size(); ++i) {
+    if (lights_[i]->IsInfinite()) infinite_.push_back(lights_[i].get());
+    if (lights_[i]->IsAnalytic()) analytic_.push_back(static_cast<int>(i));
+  }
+}
+
+void Scene::Commit() {
+  top_->Commit();
+  BuildMeshLights();
+  committed_ = true;
+}
+
+size_t Scene::TriangleCount() const {
+  size_t n = 0;
+  for (const auto& e : meshes_) {
+    if (!e.prototype) n += e.mesh.indices.size() / 3;
+  }
+  for (const auto& i : instances_)
+    n += meshes_[i.mesh].mesh.indices.size() / 3;
+  return n;
+}
+
+std::optional<SurfaceHit> Scene::Intersect(const Ray& ray) const {
+  PH_CHECK(committed_);
+  RawHit raw;
+  if (!top_->Intersect(RawRay{ray.o, ray.d, 0, ray.tmax}, &raw)) return std::nullopt;
+  const bool through_instance = raw.instance != RawHit::kNoInstance;
+  const TopGeometry& top = top_geometries_[through_instance ? raw.instance : raw.geometry];
+  const InstanceEntry* inst = top.instance ? &instances_[top.index] : nullptr;
+  const int mesh_id = inst ? inst->mesh : top.index;
+  const TriangleMesh& m = meshes_[mesh_id].mesh;
+  const uint32_t i0 = m.indices[3 * raw.primitive], i1 = m.indices[3 * raw.primitive + 1],
+                 i2 = m.indices[3 * raw.primitive + 2];
+  const float b1 = raw.u, b2 = raw.v, b0 = 1 - b1 - b2;
+
+  SurfaceHit h;
+  h.t = raw.t;
+  h.object = static_cast<int>(through_instance ? raw.instance : raw.geometry);
+  h.material = inst ? inst->material : m.material;
+  h.light = inst ? -1 : mesh_light_[mesh_id];
+  // Position from barycentrics in the mesh frame: more precise than o + t d.
+  Vec3 p = b0 * m.positions[i0] + b1 * m.positions[i1] + b2 * m.positions[i2];
+  Vec3 ng = Cross(m.positions[i1] - m.positions[i0], m.positions[i2] - m.positions[i0]);
+  Vec3 ns = ng;
+  if (!m.normals.empty()) ns = b0 * m.normals[i0] + b1 * m.normals[i1] + b2 * m.normals[i2];
+  if (inst) {
+    p = inst->X_WM.Point(p);
+    ng = inst->X_MW.TransposedVector(ng);
+    ns = inst->X_MW.TransposedVector(ns);
+  }
+  h.p = p;
+  // Embree does not report degenerate triangles, but guard the normal all the same.
+  h.ng = LengthSquared(ng) > 0 ? Normalize(ng) : Vec3(0, 1, 0);
+  h.ns = LengthSquared(ns) > 0 ? Normalize(ns) : h.ng;
+  // The vertex normals say where the outside is; the geometric normal follows them.
+  if (Dot(h.ng, h.ns) < 0) h.ng = -h.ng;
+  if (!m.uvs.empty()) {
+    h.uv = {b0 * m.uvs[i0].x + b1 * m.uvs[i1].x + b2 * m.uvs[i2].x,
+            b0 * m.uvs[i0].y + b1 * m.uvs[i1].y + b2 * m.uvs[i2].y};
+  } else {
+    h.uv = {b1, b2};
+  }
+  return h;
+}
+
+bool Scene::Occluded(const Ray& ray) const {
+  return top_->Occluded(RawRay{ray.o, ray.d, 0, ray.tmax});
+}
+
+}  // namespace ph::raytrace

@@ -1,0 +1,119 @@
+// The renderer's scene: triangle meshes (static or deforming), instances, materials, lights,
+// all in world space W (metres, y up), with the Embree BVHs that trace them.
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "raytrace/embree_device.h"
+#include "raytrace/light.h"
+#include "raytrace/material.h"
+
+namespace ph::raytrace {
+
+// A triangle mesh in its own frame: positions (m), optional unit per-vertex normals and
+// uvs (same count as positions, or empty), three indices a triangle, one material id.
+// Normals point to the outside, which for dielectrics is where the IOR is 1.
+struct TriangleMesh {
+  std::vector<Vec3> positions;
+  std::vector<Vec3> normals;
+  std::vector<Vec2> uvs;
+  std::vector<uint32_t> indices;
+  int material = 0;
+  // Vertices change every frame: the BVH is refitted rather than rebuilt.
+  bool deformable = false;
+};
+
+// A ray in W: origin (m), unit direction, and the largest distance to look at (m).
+struct Ray {
+  Vec3 o;
+  Vec3 d;
+  float tmax = 1e30f;
+};
+
+// What a ray hit: the point p (m, in W), unit geometric normal ng and shading normal ns
+// (ns on ng's side), uv, distance t (m), material, object id (the top-level geometry) and
+// the light index of an emissive mesh (-1 otherwise).
+struct SurfaceHit {
+  Vec3 p;
+  Vec3 ng;
+  Vec3 ns;
+  Vec2 uv;
+  float t = 0;
+  int material = 0;
+  int object = 0;
+  int light = -1;
+};
+
+// Moves p off its surface along ng (Wächter & Binder, "A Fast and Robust Method for Avoiding
+// Self-Intersection", Ray Tracing Gems, ch. 6): robust at any scale, no epsilons in t.
+Vec3 OffsetRayOrigin(const Vec3& p, const Vec3& ng, const Vec3& dir);
+
+class Scene {
+ public:
+  explicit Scene(const DeviceOptions& device = {});
+  ~Scene();
+
+  int AddMaterial(const Material& m);
+  // A mesh placed directly in W (drawn). Returns its mesh id. Throws ph::Error on bad data.
+  int AddMesh(TriangleMesh mesh);
+  // A mesh drawn only through instances (e.g. one piano key for all 88). Returns its id.
+  int AddPrototype(TriangleMesh mesh);
+  // Places prototype `mesh` in W by X_WM; material -1 keeps the mesh's own. Returns its id.
+  int AddInstance(int mesh, const Transform& X_WM, int material = -1);
+  void SetInstanceTransform(int instance, const Transform& X_WM);
+  // New vertices (and normals, or empty) for a deformable mesh; takes effect at Commit.
+  void UpdateMesh(int mesh, std::vector<Vec3> positions, std::vector<Vec3> normals = {});
+  // Lights; the environment and distant lights are lights too.
+  void AddLight(std::unique_ptr<Light> light);
+
+  // Builds the BVHs (or refits them after UpdateMesh) and the emissive-mesh lights.
+  void Commit();
+
+  std::optional<SurfaceHit> Intersect(const Ray& ray) const;
+  bool Occluded(const Ray& ray) const;
+
+  const Material& material(int id) const { return materials_[id]; }
+  const std::vector<std::unique_ptr<Light>>& lights() const { return lights_; }
+  const std::vector<const Light*>& infinite_lights() const { return infinite_; }
+  // Indices into lights() of those not in the BVH that rays can hit (rectangles, discs).
+  const std::vector<int>& analytic_lights() const { return analytic_; }
+  size_t TriangleCount() const;
+  const EmbreeScene& bvh() const { return *top_; }
+
+ private:
+  struct MeshEntry {
+    TriangleMesh mesh;
+    bool prototype = false;
+    std::unique_ptr<EmbreeScene> own;  // prototypes' BVH
+    uint32_t geometry = 0;             // id within the scene holding it
+  };
+  struct InstanceEntry {
+    int mesh;
+    int material;
+    Transform X_WM, X_MW;
+    uint32_t geometry = 0;
+  };
+  struct TopGeometry {
+    bool instance;
+    int index;
+  };
+  void Validate(const TriangleMesh& mesh) const;
+  void BuildMeshLights();
+
+  std::unique_ptr<EmbreeDevice> device_;
+  std::unique_ptr<EmbreeScene> top_;
+  std::vector<Material> materials_;
+  std::vector<MeshEntry> meshes_;
+  std::vector<InstanceEntry> instances_;
+  std::vector<TopGeometry> top_geometries_;
+  std::vector<std::unique_ptr<Light>> lights_;
+  std::vector<const Light*> infinite_;
+  std::vector<int> analytic_;
+  std::vector<int> mesh_light_;  // light index per mesh, -1 when not emissive
+  size_t user_lights_ = 0;
+  bool committed_ = false;
+};
+
+}  // namespace ph::raytrace

@@ -1,0 +1,169 @@
+// Constant, image and procedural (noise, wood) textures.
+#include "raytrace/texture.h"
+
+#include <OpenImageIO/imageio.h>
+
+#include <cmath>
+
+#include "core/error.h"
+#include "raytrace/sampler.h"
+
+namespace ph::raytrace {
+namespace {
+
+class ConstantTexture final : public Texture {
+ public:
+  explicit ConstantTexture(const Color& c) : c_(c) {}
+  Color Eval(const TextureContext&) const override { return c_; }
+
+ private:
+  Color c_;
+};
+
+class ImageTexture final : public Texture {
+ public:
+  ImageTexture(int w, int h, std::vector<Color> rgb) : w_(w), h_(h), rgb_(std::move(rgb)) {}
+
+  Color Eval(const TextureContext& ctx) const override {
+    // Texel centres at half-integers; v runs up, rows run down.
+    const float x = (ctx.uv.x - std::floor(ctx.uv.x)) * w_ - 0.5f;
+    const float y = (1 - (ctx.uv.y - std::floor(ctx.uv.y))) * h_ - 0.5f;
+    const int x0 = static_cast<int>(std::floor(x)), y0 = static_cast<int>(std::floor(y));
+    const float fx = x - x0, fy = y - y0;
+    return (1 - fx) * (1 - fy) * Texel(x0, y0) + fx * (1 - fy) * Texel(x0 + 1, y0) +
+           (1 - fx) * fy * Texel(x0, y0 + 1) + fx * fy * Texel(x0 + 1, y0 + 1);
+  }
+
+ private:
+  const Color& Texel(int x, int y) const {
+    x = ((x % w_) + w_) % w_;
+    y = ((y % h_) + h_) % h_;
+    return rgb_[static_cast<size_t>(y) * w_ + x];
+  }
+  int w_, h_;
+  std::vector<Color> rgb_;
+};
+
+float Fbm(Vec3 p, int octaves) {
+  float sum = 0, amp = 0.5f, norm = 0;
+  for (int i = 0; i < octaves; ++i) {
+    sum += amp * ValueNoise(p);
+    norm += amp;
+    amp *= 0.5f;
+    p *= 2.03f;
+  }
+  return sum / norm;
+}
+
+class NoiseTexture final : public Texture {
+ public:
+  NoiseTexture(const Color& a, const Color& b, float freq, int octaves)
+      : a_(a), b_(b), freq_(freq), octaves_(octaves) {}
+  Color Eval(const TextureContext& ctx) const override {
+    return Lerp(Fbm(ctx.p * freq_, octaves_), a_, b_);
+  }
+
+ private:
+  Color a_, b_;
+  float freq_;
+  int octaves_;
+};
+
+class WoodTexture final : public Texture {
+ public:
+  WoodTexture(const Color& light, const Color& dark, const Vec3& c, float spacing)
+      : light_(light), dark_(dark), c_(c), spacing_(spacing) {}
+  Color Eval(const TextureContext& ctx) const override {
+    const Vec3 d = ctx.p - c_;
+    const Vec3 q = d / spacing_;
+    // Ring distance from the trunk axis, perturbed so rings are not perfect circles.
+    const float r = std::sqrt(q.y * q.y + q.z * q.z) + 0.6f * Fbm(q * Vec3(0.05f, 0.8f, 0.8f), 3);
+    const float ring = r - std::floor(r);
+    // Late wood is a thin dark band at the end of each ring.
+    const float t = std::pow(ring, 4.0f);
+    const float grain = 0.15f * Fbm(Vec3(q.x * 0.2f, q.y * 8, q.z * 8), 2);
+    return Lerp(std::clamp(t + grain, 0.0f, 1.0f), light_, dark_);
+  }
+
+ private:
+  Color light_, dark_;
+  Vec3 c_;
+  float spacing_;
+};
+
+float SrgbToLinear(float v) {
+  return v <= 0.04045f ? v / 12.92f : std::pow((v + 0.055f) / 1.055f, 2.4f);
+}
+
+}  // namespace
+
+float ValueNoise(const Vec3& p) {
+  const float fx = std::floor(p.x), fy = std::floor(p.y), fz = std::floor(p.z);
+  const int ix = static_cast<int>(fx), iy = static_cast<int>(fy), iz = static_cast<int>(fz);
+  auto lattice = [](int x, int y, int z) {
+    uint32_t h =
+        HashCombine(HashCombine(Hash32(static_cast<uint32_t>(x)), static_cast<uint32_t>(y)),
+                    static_cast<uint32_t>(z));
+    return static_cast<float>(h >> 8) * 0x1p-24f;
+  };
+  auto smooth = [](float t) { return t * t * (3 - 2 * t); };
+  const float tx = smooth(p.x - fx), ty = smooth(p.y - fy), tz = smooth(p.z - fz);
+  float c[2][2];
+  for (int dz = 0; dz < 2; ++dz) {
+    for (int dy = 0; dy < 2; ++dy) {
+      c[dz][dy] = (1 - tx) * lattice(ix, iy + dy, iz + dz) + tx * lattice(ix + 1, iy + dy, iz + dz);
+    }
+  }
+  const float y0 = (1 - ty) * c[0][0] + ty * c[0][1];
+  const float y1 = (1 - ty) * c[1][0] + ty * c[1][1];
+  return (1 - tz) * y0 + tz * y1;
+}
+
+std::shared_ptr<const Texture> MakeConstantTexture(const Color& c) {
+  return std::make_shared<ConstantTexture>(c);
+}
+
+std::shared_ptr<const Texture> MakeImageTexture(int width, int height, std::vector<Color> rgb) {
+  if (width <= 0 || height <= 0 || rgb.size() != static_cast<size_t>(width) * height) {
+    throw Error("an image texture needs width × height texels");
+  }
+  return std::make_shared<ImageTexture>(width, height, std::move(rgb));
+}
+
+std::shared_ptr<const Texture> LoadImageTexture(const std::string& path) {
+  auto in = OIIO::ImageInput::open(path);
+  if (!in) throw Error(SourceLocation{path}, "cannot read the image: " + OIIO::geterror());
+  const OIIO::ImageSpec& spec = in->spec();
+  const int w = spec.width, h = spec.height, nc = spec.nchannels;
+  std::vector<float> pixels(static_cast<size_t>(w) * h * nc);
+  if (!in->read_image(0, 0, 0, nc, OIIO::TypeDesc::FLOAT, pixels.data())) {
+    throw Error(SourceLocation{path}, "cannot read the image: " + in->geterror());
+  }
+  const bool srgb = spec.format.basetype == OIIO::TypeDesc::UINT8 ||
+                    spec.get_string_attribute("oiio:ColorSpace") == "sRGB";
+  std::vector<Color> rgb(static_cast<size_t>(w) * h);
+  for (size_t i = 0; i < rgb.size(); ++i) {
+    const float* px = &pixels[i * nc];
+    Color c(px[0], px[nc > 1 ? 1 : 0], px[nc > 2 ? 2 : 0]);
+    if (srgb) c = {SrgbToLinear(c.x), SrgbToLinear(c.y), SrgbToLinear(c.z)};
+    if (!IsFinite(c)) c = Color(0);
+    rgb[i] = c;
+  }
+  return MakeImageTexture(w, h, std::move(rgb));
+}
+
+std::shared_ptr<const Texture> MakeNoiseTexture(const Color& a, const Color& b,
+                                                float frequency_per_m, int octaves) {
+  if (!(frequency_per_m > 0) || octaves < 1) {
+    throw Error("noise texture: the frequency must be positive and octaves at least 1");
+  }
+  return std::make_shared<NoiseTexture>(a, b, frequency_per_m, octaves);
+}
+
+std::shared_ptr<const Texture> MakeWoodTexture(const Color& light, const Color& dark,
+                                               const Vec3& center, float ring_spacing_m) {
+  if (!(ring_spacing_m > 0)) throw Error("wood texture: the ring spacing must be positive");
+  return std::make_shared<WoodTexture>(light, dark, center, ring_spacing_m);
+}
+
+}  // namespace ph::raytrace

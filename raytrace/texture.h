@@ -1,0 +1,45 @@
+// Textures behind one interface: constant, image files (OpenImageIO) and procedural ones.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "raytrace/vec.h"
+
+namespace ph::raytrace {
+
+// Where a texture is looked up: p is the world-space hit point (m), uv the mesh's texture
+// coordinates (unitless, image origin at the bottom-left, repeating).
+struct TextureContext {
+  Vec3 p;
+  Vec2 uv;
+};
+
+class Texture {
+ public:
+  virtual ~Texture() = default;
+  // Linear RGB, a reflectance in [0, 1] for colour textures.
+  virtual Color Eval(const TextureContext& ctx) const = 0;
+};
+
+std::shared_ptr<const Texture> MakeConstantTexture(const Color& c);
+
+// Reads an image with OpenImageIO (8-bit files are taken as sRGB and linearised); throws
+// ph::Error when the file cannot be read. Lookups are bilinear and repeat.
+std::shared_ptr<const Texture> LoadImageTexture(const std::string& path);
+// An image already in memory: width × height linear RGB texels, rows from the top.
+std::shared_ptr<const Texture> MakeImageTexture(int width, int height, std::vector<Color> rgb);
+
+// Fractal value noise blending colours a and b; `frequency_per_m` sets the feature size.
+std::shared_ptr<const Texture> MakeNoiseTexture(const Color& a, const Color& b,
+                                                float frequency_per_m, int octaves);
+// Wood grain: rings about an axis along world x through `center`, `ring_spacing_m` apart,
+// wobbled by noise, blending `light` (early wood) and `dark` (late wood).
+std::shared_ptr<const Texture> MakeWoodTexture(const Color& light, const Color& dark,
+                                               const Vec3& center, float ring_spacing_m);
+
+// Smooth 3-D value noise in [0, 1], deterministic.
+float ValueNoise(const Vec3& p);
+
+}  // namespace ph::raytrace

@@ -1,0 +1,152 @@
+// EXR layers, types and metadata, PNG output, the display transforms, atomic writes.
+#include "raytrace/image_io.h"
+
+#include <OpenImageIO/imageio.h>
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "core/error.h"
+#include "raytrace/display.h"
+
+namespace ph::raytrace {
+namespace {
+
+namespace fs = std::filesystem;
+
+// A folder of its own for each test and process: ctest runs tests in parallel.
+fs::path TempDir() {
+  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  const fs::path d = fs::temp_directory_path() / ("ph_raytrace_io_" + std::string(info->name()) +
+                                                  "_" + std::to_string(::getpid()));
+  fs::create_directories(d);
+  return d;
+}
+
+Film TestFilm() {
+  Film f(4, 2);
+  for (int i = 0; i < 8; ++i) {
+    f.beauty[i] = Color(0.1f * i, 0.5f, 2);
+    f.albedo[i] = Color(0.3f);
+    f.normal[i] = Vec3(0, 1, 0);
+    f.depth[i] = 1.25f * i;
+    f.object_id[i] = static_cast<float>(i % 3);
+    f.material_id[i] = 7;
+  }
+  return f;
+}
+
+TEST(ImageIo, ExrHasLayersTypesAndMetadata) {
+  const fs::path dir = TempDir();
+  const std::string path = (dir / "frame.exr").string();
+  CameraParams cp;
+  const Camera camera(cp, 4, 2);
+  ExrMetadata meta;
+  meta.spp = 64;
+  meta.seed = 9;
+  meta.version = "1.2.3";
+  meta.camera = &camera;
+  WriteExr(path, TestFilm(), meta);
+  // Only the finished file is left: the temporary was renamed.
+  int files = 0;
+  for (const auto& e : fs::directory_iterator(dir))
+    files += e.path().filename() == "frame.exr" ? 1 : 100;
+  EXPECT_EQ(files, 1);
+
+  auto in = OIIO::ImageInput::open(path);
+  ASSERT_TRUE(in);
+  const OIIO::ImageSpec& spec = in->spec();
+  std::map<std::string, OIIO::TypeDesc> channels;
+  for (int c = 0; c < spec.nchannels; ++c) {
+    channels[spec.channelnames[c]] = spec.channelformat(c);
+  }
+  EXPECT_EQ(channels["R"], OIIO::TypeDesc::HALF);
+  EXPECT_EQ(channels["albedo.R"], OIIO::TypeDesc::FLOAT);
+  EXPECT_EQ(channels["N.Y"], OIIO::TypeDesc::FLOAT);
+  EXPECT_EQ(channels["depth.Z"], OIIO::TypeDesc::FLOAT);
+  EXPECT_EQ(channels.count("id.object"), 1u);
+  EXPECT_EQ(spec.get_int_attribute("pianohands:spp"), 64);
+  EXPECT_EQ(spec.get_int_attribute("pianohands:seed"), 9);
+  EXPECT_EQ(spec.get_string_attribute("pianohands:version"), "1.2.3");
+  EXPECT_NE(spec.find_attribute("chromaticities"), nullptr);
+  EXPECT_NE(spec.find_attribute("worldToCamera"), nullptr);
+  const OIIO::ParamValue* fps = spec.find_attribute("FramesPerSecond");
+  ASSERT_NE(fps, nullptr);
+  EXPECT_EQ(fps->get<int>(0), 24);
+  EXPECT_EQ(fps->get<int>(1), 1);
+  in->close();
+
+  int w, h;
+  const auto rgb = ReadRgb(path, &w, &h);
+  EXPECT_EQ(w, 4);
+  EXPECT_EQ(h, 2);
+  EXPECT_NEAR(rgb[3].x, 0.3f, 1e-3);
+  EXPECT_FLOAT_EQ(rgb[3].z, 2);
+  fs::remove_all(dir);
+}
+
+TEST(ImageIo, PngRoundTripAndErrors) {
+  const fs::path dir = TempDir();
+  const std::string path = (dir / "a.png").string();
+  WritePng(path, 2, 1, {255, 0, 10, 0, 128, 255});
+  int w, h;
+  const auto rgb = ReadRgb(path, &w, &h);
+  ASSERT_EQ(rgb.size(), 2u);
+  EXPECT_NEAR(rgb[1].y, 128 / 255.0f, 1e-6);
+  EXPECT_THROW(WritePng(path, 3, 1, {1, 2, 3}), Error);
+  EXPECT_THROW(WritePng((dir / "missing/dir/a.png").string(), 1, 1, {1, 2, 3}), Error);
+  EXPECT_THROW(ReadRgb((dir / "none.exr").string(), &w, &h), Error);
+  fs::remove_all(dir);
+}
+
+TEST(Display, NeutralCurveAndSrgb) {
+  // Identity (up to the small toe offset) in the mid-tones, a shoulder below 1 above.
+  EXPECT_NEAR(NeutralToneCurve(Color(0.5f)).x, 0.46f, 1e-5);
+  EXPECT_LT(NeutralToneCurve(Color(100)).x, 1);
+  EXPECT_GT(NeutralToneCurve(Color(100)).x, NeutralToneCurve(Color(5)).x);
+  EXPECT_NEAR(SrgbEncode(0.5f), 0.7354f, 1e-4);
+  const DisplayTransform builtin(DisplayOptions{});
+  if (!std::getenv("OCIO")) {
+    EXPECT_FALSE(builtin.uses_ocio());
+    const auto px = builtin.Apply({Color(0), Color(std::nanf("")), Color(1e30f)}, 3, 1);
+    EXPECT_EQ(px[0], 0);
+    EXPECT_EQ(px[3], 0);  // NaN becomes black, never garbage
+    EXPECT_GT(px[6], 250);
+  }
+}
+
+TEST(Display, OcioConfigViewIsApplied) {
+  const fs::path dir = TempDir();
+  const fs::path config = dir / "config.ocio";
+  std::ofstream(config) << R"(ocio_profile_version: 1
+roles:
+  default: linear
+  scene_linear: linear
+displays:
+  test:
+    - !<View> {name: gamma, colorspace: gamma22}
+active_displays: [test]
+active_views: [gamma]
+colorspaces:
+  - !<ColorSpace>
+    name: linear
+  - !<ColorSpace>
+    name: gamma22
+    from_reference: !<ExponentTransform> {value: [2.2, 2.2, 2.2, 1], direction: inverse}
+)";
+  DisplayOptions o;
+  o.ocio_config = config.string();
+  const DisplayTransform t(o);
+  EXPECT_TRUE(t.uses_ocio());
+  const auto px = t.Apply({Color(0.5f)}, 1, 1);
+  EXPECT_EQ(px[0], static_cast<uint8_t>(std::lround(std::pow(0.5, 1 / 2.2) * 255)));
+  o.ocio_config = (dir / "missing.ocio").string();
+  EXPECT_THROW(DisplayTransform{o}, Error);
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace ph::raytrace

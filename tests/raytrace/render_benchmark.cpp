@@ -1,0 +1,168 @@
+// Speed: the whole renderer's rays per second against Embree's raw rtcIntersect1 rate on the
+// same ~100k-triangle scene, BVH build, and per-frame refit of a deforming 50k-triangle mesh.
+#include <benchmark/benchmark.h>
+
+#include <chrono>
+#include <ctime>
+#include <random>
+#include <thread>
+
+#include "raytrace/render.h"
+#include "tests/raytrace/test_scenes.h"
+
+namespace ph::raytrace {
+namespace {
+
+using testing::MakeSphere;
+
+// The Cornell box with six spheres of 16k triangles each: ~98k triangles, an area light (the
+// ceiling lamp) and a gradient environment seen through the open front.
+void BuildBenchmarkScene(Scene* scene, const DeviceOptions&) {
+  testing::LoadCornellBox(scene);
+  MaterialParams p = GlossyPlastic({0.6f, 0.6f, 0.2f});
+  const int m = scene->AddMaterial(Material(p));
+  for (int i = 0; i < 6; ++i) {
+    const Vec3 c(0.2f + 0.3f * (i % 3), 0.12f + 0.45f * (i / 3), -0.25f - 0.1f * (i % 2));
+    scene->AddMesh(MakeSphere(c, 0.1f, 128, 64, m));
+  }
+  scene->AddLight(MakeGradientEnvironment({0.3f, 0.35f, 0.5f}, Color(0.4f), Color(0.1f)));
+  scene->Commit();
+}
+
+std::vector<RawRay> IncoherentRays(size_t n) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<float> uni(0, 1);
+  std::vector<RawRay> rays(n);
+  for (RawRay& r : rays) {
+    r.org = {uni(rng), uni(rng), -uni(rng)};
+    const float z = 1 - 2 * uni(rng), phi = 2 * kPi * uni(rng);
+    const float s = std::sqrt(1 - z * z);
+    r.dir = {s * std::cos(phi), s * std::sin(phi), z};
+  }
+  return rays;
+}
+
+double CpuSeconds() {
+  return static_cast<double>(std::clock()) / CLOCKS_PER_SEC;
+}
+
+// rtcIntersect1 on incoherent rays from inside the box, on as many threads as the renderer.
+// Returns rays per wall-clock second; *per_cpu_s gets rays per CPU second (all threads), the
+// fairer figure on a machine shared with other jobs.
+double RawRate(const Scene& scene, int threads, double* per_cpu_s) {
+  const std::vector<RawRay> rays = IncoherentRays(1 << 21);
+  const double cpu0 = CpuSeconds();
+  const auto start = std::chrono::steady_clock::now();
+  std::vector<std::thread> pool;
+  constexpr int kRepeats = 4;
+  for (int t = 0; t < threads; ++t) {
+    pool.emplace_back([&] {
+      for (int k = 0; k < kRepeats; ++k)
+        benchmark::DoNotOptimize(scene.bvh().IntersectRaw(rays));
+    });
+  }
+  for (auto& th : pool)
+    th.join();
+  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double total = static_cast<double>(rays.size()) * kRepeats * threads;
+  *per_cpu_s = total / (CpuSeconds() - cpu0);
+  return total / s;
+}
+
+void RendererVsRaw(benchmark::State& state, const char* isa) {
+  DeviceOptions device;
+  device.max_isa = isa;
+  device.build_threads = static_cast<int>(state.range(2));
+  Scene scene(device);
+  BuildBenchmarkScene(&scene, device);
+  RenderOptions o;
+  o.width = o.height = static_cast<int>(state.range(0));
+  o.spp = static_cast<int>(state.range(1));
+  const int threads = static_cast<int>(std::thread::hardware_concurrency());
+  const Camera camera(testing::CornellCamera(), o.width, o.height);
+  RenderStats stats;
+  double cpu = 0;
+  for (auto _ : state) {
+    const double cpu0 = CpuSeconds();
+    benchmark::DoNotOptimize(Render(scene, camera, o, &stats));
+    cpu = CpuSeconds() - cpu0;
+  }
+  const double renderer = stats.TotalRays() / stats.seconds;
+  double raw_cpu = 0;
+  const double raw = RawRate(scene, threads, &raw_cpu);
+  state.counters["renderer_Mrays_cpu_s"] = stats.TotalRays() / cpu * 1e-6;
+  state.counters["raw_Mrays_cpu_s"] = raw_cpu * 1e-6;
+  state.counters["cpu_ratio"] = stats.TotalRays() / cpu / raw_cpu;
+  state.counters["triangles"] = static_cast<double>(scene.TriangleCount());
+  state.counters["renderer_Mrays_s"] = renderer * 1e-6;
+  state.counters["raw_Mrays_s"] = raw * 1e-6;
+  state.counters["ratio"] = renderer / raw;
+  state.counters["shadow_fraction"] = static_cast<double>(stats.rays.shadow) / stats.TotalRays();
+  state.counters["nonfinite"] = static_cast<double>(stats.non_finite);
+}
+
+void BM_RendererVsRawAvx2(benchmark::State& s) {
+  RendererVsRaw(s, "avx2");
+}
+void BM_RendererVsRawDefaultIsa(benchmark::State& s) {
+  RendererVsRaw(s, "");
+}
+// Arguments: image side (pixels), samples per pixel, Embree build threads (0: all cores).
+BENCHMARK(BM_RendererVsRawAvx2)->Args({512, 64, 0})->Iterations(1)->Unit(benchmark::kSecond);
+BENCHMARK(BM_RendererVsRawDefaultIsa)->Args({256, 16, 0})->Iterations(1)->Unit(benchmark::kSecond);
+BENCHMARK(BM_RendererVsRawAvx2)->Args({256, 16, 0})->Iterations(1)->Unit(benchmark::kSecond);
+
+void BM_BuildScene100k(benchmark::State& state) {
+  for (auto _ : state) {
+    Scene scene;
+    BuildBenchmarkScene(&scene, {});
+    benchmark::DoNotOptimize(scene.TriangleCount());
+  }
+}
+BENCHMARK(BM_BuildScene100k)->Unit(benchmark::kMillisecond);
+
+// A 50k-triangle sphere rippling every frame: refit (BuildQuality::kRefit) vs full rebuild.
+void DeformingMesh(benchmark::State& state, bool refit) {
+  Scene scene;
+  MaterialParams p;
+  p.name = "skin";
+  const int m = scene.AddMaterial(Material(p));
+  TriangleMesh mesh = MakeSphere({0, 0, 0}, 1, 250, 101, m);
+  const std::vector<Vec3> rest = mesh.positions;
+  mesh.deformable = refit;
+  const int id = scene.AddMesh(mesh);
+  scene.Commit();
+  state.counters["triangles"] = static_cast<double>(scene.TriangleCount());
+  const EmbreeDevice device;
+  int frame = 0;
+  for (auto _ : state) {
+    state.PauseTiming();
+    std::vector<Vec3> moved = rest;
+    for (Vec3& v : moved)
+      v *= 1 + 0.05f * std::sin(10 * v.y + 0.3f * frame);
+    ++frame;
+    state.ResumeTiming();
+    if (refit) {
+      scene.UpdateMesh(id, std::move(moved));
+      scene.Commit();
+    } else {
+      // A full build of a fresh BVH on the same device.
+      EmbreeScene fresh(device);
+      fresh.AddTriangles(moved, mesh.indices, BuildQuality::kMedium);
+      fresh.Commit();
+    }
+  }
+}
+void BM_Refit50k(benchmark::State& s) {
+  DeformingMesh(s, true);
+}
+void BM_Rebuild50k(benchmark::State& s) {
+  DeformingMesh(s, false);
+}
+BENCHMARK(BM_Refit50k)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Rebuild50k)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+}  // namespace ph::raytrace
+
+BENCHMARK_MAIN();

@@ -1,0 +1,236 @@
+// Whole renders with known answers: white furnaces, analytic lighting, 1-pixel radiance and
+// byte-exact determinism across runs and thread counts.
+#include "raytrace/render.h"
+
+#include <gtest/gtest.h>
+
+#include <cstring>
+
+#include "core/error.h"
+#include "tests/raytrace/test_scenes.h"
+
+namespace ph::raytrace {
+namespace {
+
+using testing::MakeFloor;
+using testing::MakeSphere;
+
+struct Mean {
+  double mean = 0, stderr_ = 0;
+};
+
+// Mean and standard error of one channel over the film's pixels (independent estimates).
+Mean PixelMean(const Film& film, int channel) {
+  double s = 0, s2 = 0;
+  const size_t n = film.beauty.size();
+  for (const Color& c : film.beauty) {
+    s += c[channel];
+    s2 += static_cast<double>(c[channel]) * c[channel];
+  }
+  const double m = s / n;
+  return {m, std::sqrt(std::max(0.0, s2 / n - m * m) / (n - 1))};
+}
+
+CameraParams LookingAtOrigin(float distance, float fov_deg) {
+  CameraParams c;
+  c.eye = {0, 0, distance};
+  c.look_at = {0, 0, 0};
+  c.fov_y_deg = fov_deg;
+  return c;
+}
+
+RenderOptions Small(int size, int spp) {
+  RenderOptions o;
+  o.width = o.height = size;
+  o.spp = spp;
+  o.threads = 2;
+  o.path.max_depth = 64;
+  return o;
+}
+
+// A sphere filling the view inside a uniform environment of radiance 0.5: a white diffuse
+// or a lossless (smooth) dielectric sphere returns exactly the environment's radiance.
+void Furnace(const MaterialParams& p, std::unique_ptr<Light> env, float expected) {
+  Scene scene;
+  const int m = scene.AddMaterial(Material(p));
+  TriangleMesh sphere = MakeSphere({0, 0, 0}, 1, 96, 48, m);
+  scene.AddMesh(std::move(sphere));
+  scene.AddLight(std::move(env));
+  scene.Commit();
+  const Camera camera(LookingAtOrigin(3, 25), 12, 12);
+  RenderStats stats;
+  const Film film = Render(scene, camera, Small(12, 64), &stats);
+  EXPECT_EQ(stats.non_finite, 0u);
+  for (int c = 0; c < 3; ++c) {
+    const Mean mean = PixelMean(film, c);
+    EXPECT_NEAR(mean.mean, expected, 4 * mean.stderr_ + 2e-3) << p.name << " channel " << c;
+  }
+}
+
+TEST(Furnace, WhiteDiffuseSphereReturnsTheEnvironment) {
+  MaterialParams white;
+  white.name = "white";
+  white.base_color = Color(1);
+  Furnace(white, MakeUniformEnvironment(Color(0.5f)), 0.5f);
+}
+
+TEST(Furnace, LosslessDielectricSphereReturnsTheEnvironment) {
+  MaterialParams glass;
+  glass.name = "glass";
+  glass.kind = MaterialKind::kDielectric;
+  glass.roughness = 0;
+  Furnace(glass, MakeUniformEnvironment(Color(0.5f)), 0.5f);
+}
+
+TEST(Furnace, ImportanceSampledMapOfConstantRadiance) {
+  // The tabulated environment path (sampling by the 2-D distribution) on a constant map.
+  MaterialParams white;
+  white.name = "white";
+  white.base_color = Color(1);
+  Furnace(white, MakeEnvironmentMap(16, 8, std::vector<Color>(128, Color(0.5f))), 0.5f);
+}
+
+TEST(Analytic, DiffusePlaneUnderADistantLight) {
+  // L = ρ E cos θ / π for a Lambertian plane lit by irradiance E from angle θ; a cone light
+  // not cut by the horizon gives exactly E cos θ as well.
+  for (float half_angle : {0.0f, 0.1f}) {
+    Scene scene;
+    MaterialParams grey;
+    grey.name = "grey";
+    grey.base_color = Color(0.5f);
+    scene.AddMesh(MakeFloor(100, 0, scene.AddMaterial(Material(grey))));
+    const float theta = 0.6f;
+    scene.AddLight(
+        MakeDistantLight({std::sin(theta), std::cos(theta), 0}, half_angle, Color(3, 2, 1)));
+    scene.Commit();
+    CameraParams cp;
+    cp.eye = {0, 2, 0.01f};
+    cp.look_at = {0, 0, 0};
+    const Camera camera(cp, 8, 8);
+    RenderOptions o = Small(8, 16);
+    o.path.max_depth = 2;
+    const Film film = Render(scene, camera, o);
+    const float e[3] = {3, 2, 1};
+    for (int c = 0; c < 3; ++c) {
+      const Mean m = PixelMean(film, c);
+      const double expected = 0.5 * e[c] * std::cos(theta) / kPi;
+      EXPECT_NEAR(m.mean, expected, 4 * m.stderr_ + 1e-4 * expected) << half_angle;
+    }
+  }
+}
+
+// Irradiance from a uniformly bright polygon at a point with normal n (Lambert's formula).
+double PolygonIrradiance(const std::vector<Vec3>& verts, const Vec3& p, const Vec3& n,
+                         double radiance) {
+  double sum = 0;
+  for (size_t i = 0; i < verts.size(); ++i) {
+    const Vec3 a = Normalize(verts[i] - p), b = Normalize(verts[(i + 1) % verts.size()] - p);
+    const double gamma = std::acos(std::clamp(Dot(a, b), -1.0f, 1.0f));
+    sum += gamma * Dot(n, Normalize(Cross(a, b)));
+  }
+  return radiance * std::abs(sum) / 2;
+}
+
+TEST(Analytic, OnePixelOnADiffusePlaneUnderASoftbox) {
+  // NEE + MIS of an area light against the closed form, through a 1-pixel camera.
+  Scene scene;
+  MaterialParams grey;
+  grey.name = "grey";
+  grey.base_color = Color(0.6f);
+  scene.AddMesh(MakeFloor(100, 0, scene.AddMaterial(Material(grey))));
+  const Vec3 c(-0.3f, 1, -0.2f), u(0.8f, 0, 0), v(0, 0, 0.5f);
+  scene.AddLight(MakeRectLight(c, u, v, Color(4)));
+  scene.Commit();
+  CameraParams cp;
+  cp.eye = {0, 0.5f, 0.5f};
+  cp.look_at = {0, 0, 0};
+  cp.fov_y_deg = 0.01f;
+  const Camera camera(cp, 1, 1);
+  RenderOptions o = Small(1, 4096);
+  o.path.max_depth = 2;
+  Film film = Render(scene, camera, o);
+  const double e = PolygonIrradiance({c, c + u, c + u + v, c + v}, Vec3(0), Vec3(0, 1, 0), 4);
+  EXPECT_NEAR(film.beauty[0].x, 0.6 * e / kPi, 0.01 * 0.6 * e / kPi);
+}
+
+TEST(Analytic, OnePixelCameraSeesAKnownRadiance) {
+  Scene scene;
+  scene.AddLight(MakeRectLight({-1, -1, -2}, {2, 0, 0}, {0, 2, 0}, Color(1.5f, 2.5f, 3.5f)));
+  scene.AddLight(MakeUniformEnvironment(Color(0.25f)));
+  scene.Commit();
+  const Camera camera(LookingAtOrigin(1, 5), 1, 1);
+  const Film film = Render(scene, camera, Small(1, 8));
+  EXPECT_FLOAT_EQ(film.beauty[0].x, 1.5f);
+  EXPECT_FLOAT_EQ(film.beauty[0].z, 3.5f);
+  // Looking away from the light: only the environment.
+  CameraParams away = LookingAtOrigin(1, 5);
+  away.look_at = {0, 0, 2};
+  const Film film2 = Render(scene, Camera(away, 1, 1), Small(1, 8));
+  EXPECT_FLOAT_EQ(film2.beauty[0].y, 0.25f);
+}
+
+Film CornellFilm(int threads, uint32_t seed) {
+  Scene scene;
+  testing::LoadCornellBox(&scene);
+  scene.Commit();
+  RenderOptions o;
+  o.width = 24;
+  o.height = 20;
+  o.spp = 4;
+  o.threads = threads;
+  o.seed = seed;
+  o.tile_px = 7;
+  return Render(scene, Camera(testing::CornellCamera(), o.width, o.height), o);
+}
+
+bool SameBytes(const Film& a, const Film& b) {
+  return std::memcmp(a.beauty.data(), b.beauty.data(), a.beauty.size() * sizeof(Color)) == 0 &&
+         std::memcmp(a.depth.data(), b.depth.data(), a.depth.size() * sizeof(float)) == 0 &&
+         std::memcmp(a.normal.data(), b.normal.data(), a.normal.size() * sizeof(Color)) == 0;
+}
+
+TEST(Determinism, SameBytesAcrossRunsAndThreadCounts) {
+  const Film one = CornellFilm(1, 5), two = CornellFilm(2, 5), again = CornellFilm(2, 5);
+  EXPECT_TRUE(SameBytes(one, two));
+  EXPECT_TRUE(SameBytes(two, again));
+  EXPECT_FALSE(SameBytes(one, CornellFilm(1, 6)));
+  // And the box is lit: the light reaches the floor.
+  double sum = 0;
+  for (const Color& c : one.beauty)
+    sum += Luminance(c);
+  EXPECT_GT(sum / one.beauty.size(), 0.05);
+}
+
+TEST(Render, AovsDescribeTheFirstHit) {
+  Scene scene;
+  MaterialParams red;
+  red.name = "red";
+  red.base_color = {0.8f, 0.1f, 0.1f};
+  const int m = scene.AddMaterial(Material(red));
+  scene.AddMesh(MakeFloor(10, -1, m));
+  scene.AddLight(MakeUniformEnvironment(Color(1)));
+  scene.Commit();
+  CameraParams cp;
+  cp.eye = {0, 1, 0};
+  cp.look_at = {0, -1, 0};
+  cp.up = {0, 0, -1};
+  const Film film = Render(scene, Camera(cp, 4, 4), Small(4, 4));
+  EXPECT_NEAR(film.albedo[5].x, 0.8f, 1e-6);
+  EXPECT_NEAR(film.normal[5].y, 1, 1e-6);
+  EXPECT_NEAR(film.depth[5], 2, 0.01);  // view-axis distance to the plane 2 m below
+  EXPECT_EQ(film.object_id[5], 0);
+  EXPECT_EQ(film.material_id[5], m);
+}
+
+TEST(Render, BadOptionsAreErrors) {
+  Scene scene;
+  scene.Commit();
+  RenderOptions o = Small(4, 0);
+  EXPECT_THROW(Render(scene, Camera(LookingAtOrigin(1, 40), 4, 4), o), Error);
+  o.spp = 1;
+  o.path.max_depth = 0;
+  EXPECT_THROW(Render(scene, Camera(LookingAtOrigin(1, 40), 4, 4), o), Error);
+}
+
+}  // namespace
+}  // namespace ph::raytrace
