@@ -15,6 +15,8 @@ packages=(
   liborocos-kdl-dev
   # movies, sound and the independent score reader used by the tests
   ffmpeg fluidsynth fluid-soundfont-gm musescore3
+  # the font of the labels of `pianohands thurstone --png` (OIIO's render_text)
+  fonts-dejavu-core
 )
 
 sudo_cmd=()
