@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <map>
@@ -16,7 +17,23 @@
 namespace ph::scores {
 namespace {
 
+// A number for a message: %g, never hundreds of digits.
+std::string Formatted(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", v);
+  return buf;
+}
+
+// A file's text for a message, cut short when long.
+std::string Shortened(const std::string& text) {
+  constexpr std::size_t kMax = 24;
+  return text.size() <= kMax ? text : text.substr(0, kMax) + "...";
+}
+
 constexpr double kEps = 1e-9;
+// MuseScore 3 counts 480 ticks a quarter note and takes a <duration> up to 3 ticks off its
+// note's type for a rounding error.
+constexpr double kTypeRoundingQuarters = 3.0 / 480;
 // `times` of a repeat beyond this is a mistake or an attack; capped with a warning.
 constexpr int kMaxRepeatTimes = 64;
 // Tempos outside this range (quarter notes per minute) are typos and are ignored; they would
@@ -67,8 +84,9 @@ class PartReader {
       q = typed;
     }
     if (q > kMaxMeasureQuarters) {
-      throw Error(ctx_.At(duration),
-                  "absurd <duration> " + text + " (" + std::to_string(q) + " quarter notes)");
+      throw Error(ctx_.At(duration), "absurd <duration> " + Shortened(text) + " (" + Formatted(q) +
+                                         " quarter notes, more than " +
+                                         Formatted(kMaxMeasureQuarters) + ")");
     }
     return q;
   }
@@ -154,7 +172,37 @@ class PartReader {
     if (sound.attribute("fine")) f.fine = true;
   }
 
+  // How far from the current position a direction's tempo and dynamics take effect, in
+  // quarter notes: its <offset> when that says sound="yes" (MusicXML: by default an offset
+  // moves only the printed direction), overridden by an <offset> of its <sound>. MuseScore 3
+  // ignores both (it plays every such mark at the current position).
+  double SoundOffset(pugi::xml_node dir) {
+    pugi::xml_node offset;
+    if (pugi::xml_node own = dir.child("offset");
+        own && Trim(own.attribute("sound").value()) == "yes") {
+      offset = own;
+    }
+    for (pugi::xml_node sound : dir.children("sound")) {
+      if (pugi::xml_node own = sound.child("offset")) offset = own;
+    }
+    if (!offset || !divisions_) return 0;
+    const auto v = NumberOf(TextOf(offset));
+    if (!v || std::fabs(*v / *divisions_) > kMaxMeasureQuarters) {
+      ctx_.Warn(offset, "ignoring <offset> \"" + Shortened(TextOf(offset)) + "\"");
+      return 0;
+    }
+    return *v / *divisions_;
+  }
+
   void ReadDirection(pugi::xml_node dir, WrittenMeasure* m) {
+    // The marks are read at the offset position; the measure's end clamps them (ReadMeasure).
+    const double here = time_;
+    time_ = std::max(0.0, time_ + SoundOffset(dir));
+    ReadDirectionHere(dir, m);
+    time_ = here;
+  }
+
+  void ReadDirectionHere(pugi::xml_node dir, WrittenMeasure* m) {
     const std::size_t tempos_before = m->tempos.size();
     const std::size_t velocities_before = m->velocities.size();
     for (pugi::xml_node sound : dir.children("sound"))
@@ -207,10 +255,13 @@ class PartReader {
       if (dir == "backward") {
         f.repeat_times = 2;
         if (pugi::xml_attribute t = rep.attribute("times")) {
-          const int times = IntOr(Trim(t.value()), 2);
+          // Read as a number first: IntOr gives up past 1e6 and would quietly play twice.
+          const auto v = NumberOf(Trim(t.value()));
+          const bool huge = v && *v > kMaxRepeatTimes;
+          const int times = huge ? kMaxRepeatTimes : IntOr(Trim(t.value()), 2);
           f.repeat_times_given = true;
           f.repeat_times = std::clamp(times, 1, kMaxRepeatTimes);
-          if (times > kMaxRepeatTimes) {
+          if (huge) {
             ctx_.Warn(rep, "repeat times=\"" + std::string(t.value()) + "\" capped at " +
                                std::to_string(kMaxRepeatTimes));
           }
@@ -248,6 +299,11 @@ class PartReader {
     if (!grace) {
       if (pugi::xml_node d = note.child("duration")) {
         q = Quarters(note, d);
+        // Exporters round a tuplet's durations to whole divisions (7 × 17/240 for a septuplet
+        // of an eighth); as MuseScore 3 does, a duration within 3/480 of a quarter note of
+        // what the <type>, dots and time-modification give is that rounding, and the type wins.
+        const double typed = QuartersOfNoteType(note);
+        if (q > 0 && typed > 0 && std::fabs(typed - q) <= kTypeRoundingQuarters) q = typed;
       } else {
         q = QuartersOfNoteType(note);
         ctx_.Warn(note, q > 0 ? "a note without <duration>; timed by its <type>"
@@ -347,8 +403,11 @@ class PartReader {
     double alter = 0;
     if (pugi::xml_node a = pitch.child("alter")) {
       const auto v = NumberOf(TextOf(a));
-      if (!v || std::fabs(*v) > 12)
-        throw Error(ctx_.At(a), "<alter> \"" + TextOf(a) + "\" is not a number");
+      if (!v) throw Error(ctx_.At(a), "<alter> \"" + TextOf(a) + "\" is not a number");
+      if (std::fabs(*v) > 12) {
+        throw Error(ctx_.At(a), "<alter> " + Shortened(TextOf(a)) +
+                                    " is out of range (at most 12 semitones either way)");
+      }
       alter = *v;
       if (std::fabs(alter - std::round(alter)) > kEps) {
         ctx_.Warn(a, "microtonal alter " + TextOf(a) + " rounded to the nearest key");
@@ -464,6 +523,13 @@ class PartReader {
     }
     m.length_q = max_time_;
     m.time_signature_q = time_signature_q_;
+    // A direction's offset keeps its sound within the measure (MusicXML: "the current musical
+    // location is always within the current measure").
+    const double end = max_time_ > kEps ? max_time_ : time_signature_q_;
+    for (auto* marks : {&m.tempos, &m.velocities}) {
+      for (WrittenMark& mark : *marks)
+        mark.onset_q = std::min(mark.onset_q, end);
+    }
     part_.measures.push_back(std::move(m));
   }
 

@@ -45,11 +45,8 @@ TempoMap BuildTempoMap(std::vector<Mark> tempos, double default_bpm) {
     return a.q < b.q - kTimeEps || (std::fabs(a.q - b.q) <= kTimeEps && a.part < b.part);
   });
   std::vector<TempoChange> map{{0, 0, default_bpm}};
-  double last_mark_q = -1;
   for (const Mark& t : tempos) {
-    // At one position the first mark (first part, first in the document) wins.
-    if (std::fabs(t.q - last_mark_q) <= kTimeEps) continue;
-    last_mark_q = t.q;
+    // At one position the last mark (last part, last in the document) wins, as in MuseScore.
     TempoChange& last = map.back();
     if (std::fabs(t.q - last.onset_quarters) <= kTimeEps) {
       last.bpm = t.value;
@@ -257,8 +254,16 @@ class Builder {
     }
   }
 
+  // After a jump back (repeat, D.C., D.S.) the tempo is the last one played unless the
+  // target measure has a mark on its first beat, as in MuseScore 3's MIDI export: it replays
+  // only the tempo changes inside each unfolded stretch, and the start of the piece always
+  // holds one (default_tempo_bpm when nothing is written there).
   TempoMap CollectTempos() {
     std::vector<Mark> tempos;
+    for (std::size_t k = 1; k < order_.size(); ++k) {
+      // Part -1 sorts first: a mark written there overrides it.
+      if (order_[k] == 0) tempos.push_back({start_q_[k], -1, options_.default_tempo_bpm});
+    }
     for (std::size_t p = 0; p < parts_.size(); ++p) {
       for (std::size_t k = 0; k < order_.size(); ++k) {
         const std::size_t i = static_cast<std::size_t>(order_[k]);

@@ -67,9 +67,15 @@ struct ReadOptions {
 // no key (cue-sized notes do: exporters write a piano's small notes so). Velocity comes from
 // the note's `dynamics` attribute, else the latest <sound dynamics> (percent of 90) or
 // dynamics mark (ppp 16 … mf 80, f 96 … fff 126, as MuseScore) of its part, else
-// default_velocity. Each measure lasts as long as the furthest
-// time any part reaches in it (an empty measure: its time signature). Warnings list what was
-// read but looks wrong (fingerings dropped, ties never stopped, pitches off the keyboard…).
+// default_velocity. Tempo comes from <sound tempo> or <metronome>; of several marks at one
+// position the last (last part, last in the document) wins; after a jump back (repeat, D.C.,
+// D.S.) the last tempo played goes on unless the target measure has a mark on its first beat
+// (the start of the piece always has one: default_tempo_bpm when none is written), as
+// MuseScore 3 plays it. A direction's <offset sound="yes"> (or its <sound>'s <offset>) moves
+// its tempo and dynamics by that many divisions, within the measure; a plain <offset> only
+// moves the printed mark (MusicXML; MuseScore ignores both). Each measure lasts as long as the
+// furthest time any part reaches in it (an empty measure: its time signature). Warnings list what
+// was read but looks wrong (fingerings dropped, ties never stopped, pitches off the keyboard…).
 // Throws ph::Error ("file:line:col: what is wrong") on bad input.
 Performance ReadPerformance(const std::filesystem::path& path, const ReadOptions& options = {});
 

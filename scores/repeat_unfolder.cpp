@@ -108,6 +108,7 @@ std::vector<int> UnfoldMeasures(const std::vector<MeasureFlow>& flow,
   const std::size_t cap = static_cast<std::size_t>(kMaxUnfoldFactor) * flow.size() + 16;
   std::vector<int> order;
   std::set<int> jumps_taken;
+  std::set<int> spent_repeats;  // bottom-level :| that have had all their passes
   // The bottom entry stands for the piece (or the music after the last finished repeat);
   // nested |: push an entry, finished ones pop it.
   std::vector<Repeat> stack{{0, 1}};
@@ -115,10 +116,14 @@ std::vector<int> UnfoldMeasures(const std::vector<MeasureFlow>& flow,
   bool after_jump = false;
   bool arrived_by_repeat = false;
   // A finished repeat leaves the stack; repeats nested above it (started in its last
-  // ending) stay open.
-  const auto finish = [&](std::size_t depth, int next) {
+  // ending) stay open. At the bottom, after a :| the start stays: a later :| without its own
+  // |: goes back to the latest |: before it, else to the start of the piece (as MuseScore 3
+  // plays it). After the last of a group of endings (whose :| may never come: malformed
+  // endings), the music after it starts afresh, so the unfolding cannot go round for ever.
+  const auto finish = [&](std::size_t depth, int after_endings) {
     if (depth == 0) {
-      stack[0] = {next, 1};
+      stack[0].pass = 1;
+      if (after_endings >= 0) stack[0].start = after_endings;
     } else if (depth < stack.size()) {
       stack.erase(stack.begin() + static_cast<std::ptrdiff_t>(depth));
     }
@@ -159,8 +164,11 @@ std::vector<int> UnfoldMeasures(const std::vector<MeasureFlow>& flow,
                                std::to_string(kMaxUnfoldFactor) +
                                " times the written measures; check the repeat marks");
     }
-    // Backward repeat: go round again while passes remain.
-    if (m.repeat_times > 0 && !after_jump) {
+    // Backward repeat: go round again while passes remain. One that has had all its passes
+    // is not taken again when a later repeat goes back over it (nested ones, whose enclosing
+    // ending is played again, are).
+    const bool spent = stack.size() == 1 && spent_repeats.count(i) > 0;
+    if (m.repeat_times > 0 && !after_jump && !spent) {
       const std::size_t top = stack.size() - 1;
       int times = m.repeat_times;
       // Without `times`, a repeat with endings is played as many times as its endings count
@@ -175,7 +183,8 @@ std::vector<int> UnfoldMeasures(const std::vector<MeasureFlow>& flow,
         arrived_by_repeat = true;
         continue;
       }
-      finish(top, i + 1);
+      if (top == 0) spent_repeats.insert(i);
+      finish(top, -1);
     } else if (e.ends_here && e.last_of_group && !after_jump) {
       finish(ending_depth, i + 1);
     }

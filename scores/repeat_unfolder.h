@@ -9,11 +9,13 @@
 namespace ph::scores {
 
 // Indices into `flow` (the first part's measures), in performance order. The rules:
-// - a backward repeat (:|) goes back to the last forward repeat (|:), or to the start of the
-//   piece / the measure after the previous repeat's end, until it has been played `times`
-//   times (default 2; with endings and no `times`, the largest ending number of its group
+// - a backward repeat (:|) goes back to the latest forward repeat (|:) before it (even one an
+//   earlier :| already went back to), else to the measure after the last of the previous group
+//   of endings, else to the start of the piece (as MuseScore 3 plays it), until it has been played
+//   `times` times (default 2; with endings and no `times`, the largest ending number of its group
 //   of endings, or 2 for a lone first ending); a forward repeat met again while repeating
-//   does not restart the count; a |: inside an ending starts a nested repeat;
+//   does not restart the count; a :| that has had its passes is not taken again when a later
+//   one goes back over it; a |: inside an ending starts a nested repeat;
 // - a measure inside an ending (<ending type="start" number="1, 2"> up to the stop or
 //   discontinue) is played only on the passes its numbers list;
 // - D.C. (dacapo) and D.S. (dalsegno, to the measure with the same segno) jump at the end of

@@ -243,6 +243,12 @@ TEST(ReaderBadInput, NegativeAndAbsurdDurations) {
   EXPECT_NE(neg.find("bad.musicxml:"), std::string::npos) << neg;
   const std::string huge = ErrorOf(Score(Measure("1", Divisions(1) + Note("C4", 2000000))));
   EXPECT_NE(huge.find("absurd"), std::string::npos) << huge;
+  // Formatted as %g, not as hundreds of digits.
+  const std::string astronomic = ErrorOf(Score(Measure(
+      "1", Divisions(1) + "<note><pitch><step>C</step><octave>4</octave></pitch><duration>1e300"
+                          "</duration></note>")));
+  EXPECT_NE(astronomic.find("1e+300 quarter notes"), std::string::npos) << astronomic;
+  EXPECT_LT(astronomic.size(), 200u) << astronomic;
   // Many notes each sane, together a measure past any sane length.
   std::string many;
   for (int i = 0; i < 100; ++i)
@@ -255,6 +261,11 @@ TEST(ReaderBadInput, NegativeAndAbsurdDurations) {
       ErrorOf(Score(Measure("1", Divisions(1) + "<note><pitch><step>C</step><octave>4</octave>"
                                                 "</pitch><duration>x</duration></note>")));
   EXPECT_NE(nan.find("not a number"), std::string::npos) << nan;
+  const std::string alter = ErrorOf(Score(
+      Measure("1", Divisions(1) + "<note><pitch><step>C</step><alter>-100</alter><octave>4</octave>"
+                                  "</pitch><duration>1</duration></note>")));
+  EXPECT_NE(alter.find("<alter> -100 is out of range"), std::string::npos) << alter;
+  EXPECT_EQ(alter.find("not a number"), std::string::npos) << alter;
   EXPECT_NE(ErrorOf(Score(Measure("1", Divisions(1) + Note("H4", 1)))).find("step"),
             std::string::npos);
 }

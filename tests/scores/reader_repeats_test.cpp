@@ -89,13 +89,30 @@ TEST(ReaderRepeats, NestedRepeatInsideAnEnding) {
             "1 2 2 3");
 }
 
+TEST(ReaderRepeats, BackwardRepeatWithoutForwardGoesToTheLatestForwardOrTheStart) {
+  // As MuseScore 3 plays them: a second :| with no |: of its own goes back to the start, not
+  // to the measure after the first :|.
+  EXPECT_EQ(Order(Read(Piece({"", kBackward, "", kBackward, ""}))), "1 2 1 2 3 4 1 2 3 4 5");
+  // ... and to the latest |: before it, even one an earlier :| went back to.
+  EXPECT_EQ(Order(Read(Piece({"", kForward, kBackward, "", kBackward, ""}))),
+            "1 2 3 2 3 4 5 2 3 4 5 6");
+  EXPECT_EQ(Order(Read(Piece({"", kBackward, kForward, kBackward, ""}))), "1 2 1 2 3 4 3 4 5");
+}
+
 TEST(ReaderRepeats, HugeTimesIsCappedWithAWarning) {
   const std::string back =
       "<barline location=\"right\"><repeat direction=\"backward\" times=\"1000000\"/></barline>";
   const Performance p = Read(Piece({back}));
   EXPECT_EQ(p.notes.size(), 64u);
   ASSERT_FALSE(p.warnings.empty());
-  EXPECT_NE(p.warnings[0].message.find("capped"), std::string::npos);
+  EXPECT_NE(p.warnings[0].message.find("capped at 64"), std::string::npos);
+  const std::string hundred_million =
+      "<barline location=\"right\"><repeat direction=\"backward\" times=\"100000000\"/>"
+      "</barline>";
+  const Performance q = Read(Piece({hundred_million}));
+  EXPECT_EQ(q.notes.size(), 64u);
+  ASSERT_EQ(q.warnings.size(), 1u);
+  EXPECT_NE(q.warnings[0].message.find("capped at 64"), std::string::npos);
 }
 
 TEST(ReaderRepeats, UnfoldingPast100TimesTheScoreIsAnError) {

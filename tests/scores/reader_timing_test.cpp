@@ -95,6 +95,31 @@ TEST(ReaderTiming, TripletsTakeTheTimeOfTwo) {
   EXPECT_NEAR(p.notes[3].onset_s, 1.0, kTol);
 }
 
+TEST(ReaderTiming, DurationsRoundedToDivisionsTakeTheirTypesLength) {
+  // A septuplet of 32nds in an eighth at 240 divisions: the exporter wrote 17 (of 17.14) for
+  // each; within 3/480 of a quarter the type wins (as MuseScore), so the next note starts at
+  // exactly half a quarter (0.25 s at 120), not at 119/240.
+  const std::string septuplet =
+      "<type>32nd</type><time-modification><actual-notes>7"
+      "</actual-notes><normal-notes>4</normal-notes>"
+      "</time-modification>";
+  std::string body = Divisions(240);
+  for (int i = 0; i < 7; ++i)
+    body += Note("C5", 17, septuplet);
+  // A double-dotted 64th of a quintuplet is 21 divisions; 16 is no rounding and stays.
+  const std::string quintuplet =
+      "<type>64th</type><dot/><dot/><time-modification>"
+      "<actual-notes>5</actual-notes><normal-notes>4</normal-notes>"
+      "</time-modification>";
+  body += Note("D5", 16, quintuplet) + Note("E5", 240);
+  const Performance p = Read(Score(Measure("1", body)));
+  ASSERT_EQ(p.notes.size(), 9u);
+  EXPECT_NEAR(p.notes[1].onset_s, 0.5 / 7 / 2, kTol);
+  EXPECT_NEAR(p.notes[7].onset_s, 0.25, kTol);
+  EXPECT_NEAR(p.notes[8].onset_s, 0.25 + 16.0 / 240 / 2, kTol);
+  EXPECT_TRUE(p.warnings.empty());
+}
+
 TEST(ReaderTiming, TiesMergeIntoOnePress) {
   const Performance p =
       Read(Score(Measure("1", Divisions(1) + Note("C4", 2) +
