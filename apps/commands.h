@@ -12,5 +12,6 @@ void AddRenderObjCommand(CLI::App& app);
 void AddFingeringCommand(CLI::App& app);
 void AddMotionCommand(CLI::App& app);
 void AddMetricsCommand(CLI::App& app);
+void AddThurstoneCommand(CLI::App& app);
 
 }  // namespace ph::apps

@@ -74,8 +74,8 @@ void PrintSummary(const scores::Performance& p) {
   std::printf("title:     %s\n", p.title.empty() ? "(none)" : p.title.c_str());
   std::printf("source:    %s\n", p.source.c_str());
   for (const auto& part : p.parts) {
-    std::printf("part:      %s \"%s\" (%d staff%s)\n", part.id.c_str(), part.name.c_str(),
-                part.staves, part.staves == 1 ? "" : "s");
+    std::printf("part:      %s \"%s\" (%d %s)\n", part.id.c_str(), part.name.c_str(),
+                part.staves, part.staves == 1 ? "staff" : "staves");
   }
   std::printf("tempo:    ");
   for (const auto& t : p.tempo_map) std::printf(" %.1f bpm at %.2f s;", t.bpm, t.onset_s);

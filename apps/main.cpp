@@ -18,6 +18,7 @@ int main(int argc, char** argv) {
   ph::apps::AddFingeringCommand(app);
   ph::apps::AddMotionCommand(app);
   ph::apps::AddMetricsCommand(app);
+  ph::apps::AddThurstoneCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -4,3 +4,7 @@ target_link_libraries(ph_solver PUBLIC ph_scores ph_core Eigen3::Eigen)
 ph_target_defaults(ph_solver)
 # The keyboard layout and the fingering fallback.
 target_sources(ph_solver PRIVATE keyboard.cpp fingering.cpp fingering_cost.cpp)
+# Key frames, key poses, the motion and its metrics (notes to motion).
+target_sources(ph_solver PRIVATE key_frames.cpp key_poses.cpp motion.cpp motion_builder.cpp
+                                 motion_metrics.cpp)
+target_sources(ph_solver PRIVATE thurstone.cpp thurstone_csv.cpp)

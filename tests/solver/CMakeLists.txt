@@ -1,6 +1,8 @@
 # Solver tests: model and kinematics, IK methods, allocation-free inner loop, and the IK benchmark.
 ph_add_test(solver_test arm_model_test.cpp kinematics_test.cpp ik_test.cpp LIBS ph_solver)
 include(${CMAKE_CURRENT_LIST_DIR}/fingering.cmake OPTIONAL)
+include(${CMAKE_CURRENT_LIST_DIR}/motion.cmake OPTIONAL)
+include(${CMAKE_CURRENT_LIST_DIR}/thurstone.cmake OPTIONAL)
 # Its own program: it replaces the global operator new to count heap allocations.
 ph_add_test(solver_allocation_test ik_allocation_test.cpp LIBS ph_solver)
 

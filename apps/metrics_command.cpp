@@ -1,0 +1,68 @@
+// `pianohands metrics MOTION.json`: how well a motion plays its notes, and how naturally.
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <string>
+
+#include "apps/commands.h"
+#include "apps/motion_json.h"
+#include "solver/motion_metrics.h"
+
+namespace ph::apps {
+namespace {
+
+struct MetricsFlags {
+  std::string motion;
+  bool json = false;
+};
+
+void PrintText(const LoadedMotion& l, const solver::MotionMetrics& m) {
+  const MotionConfig& c = l.config;
+  std::printf("%s: method %s, key frames %s, %s, %.0f fps, %d frames\n", c.score.c_str(),
+              c.method.c_str(), c.keyframes.c_str(), c.interp.c_str(), c.fps, m.frames);
+  std::printf("key presses: precision %.4f recall %.4f F1 %.4f (tp %ld fp %ld fn %ld)\n",
+              m.precision, m.recall, m.f1, m.true_positives, m.false_positives, m.false_negatives);
+  std::printf("onsets: %zu timed, %d missed, |error| mean %.3f ms max %.3f ms\n",
+              m.onset_errors.size(), m.missed_notes, 1e3 * m.mean_abs_onset_error_s,
+              1e3 * m.max_abs_onset_error_s);
+  std::printf("false presses: %ld (deepest %.3f of the dip)\n", m.false_presses,
+              m.max_false_depression);
+  std::printf("joint-limit violations: %ld\n", m.limit_violations);
+  std::printf("prior energy E(q): mean %.3f max %.3f\n", m.mean_prior_energy, m.max_prior_energy);
+  std::printf("fingertips: peak speed %.3f m/s, mean squared jerk %.4g (m/s^3)^2\n",
+              m.peak_fingertip_speed_mps, m.mean_squared_jerk);
+  std::printf("key poses: %d, %d unreachable, IK residual mean %.4f mm max %.4f mm\n", m.key_poses,
+              m.unreachable_poses, 1e3 * m.mean_ik_residual_m, 1e3 * m.max_ik_residual_m);
+  std::printf("warnings: %zu\n", l.warnings.size());
+}
+
+}  // namespace
+
+void AddMetricsCommand(CLI::App& app) {
+  auto flags = std::make_shared<MetricsFlags>();
+  CLI::App* cmd = app.add_subcommand("metrics", "Score a motion file of `pianohands motion`");
+  cmd->add_option("motion", flags->motion, "motion.json")->required()->check(CLI::ExistingFile);
+  cmd->add_flag("--json", flags->json, "Print the metrics as JSON");
+  cmd->callback([flags] {
+    const LoadedMotion loaded = ReadMotionFile(flags->motion);
+    const solver::ArmModelOptions arm = ToArmModelOptions(loaded.config);
+    const solver::ArmModel left(arm, solver::Side::kLeft), right(arm, solver::Side::kRight);
+    solver::MetricsOptions options;
+    options.fps = loaded.config.fps;
+    const solver::MotionMetrics m = solver::ComputeMotionMetrics(
+        *loaded.motion, loaded.notes, left, right, solver::DefaultKeyboard(), options);
+    if (flags->json) {
+      nlohmann::json j = MetricsJson(m);
+      j["config"] = {{"score", loaded.config.score},
+                     {"method", loaded.config.method},
+                     {"keyframes", loaded.config.keyframes},
+                     {"interp", loaded.config.interp},
+                     {"fps", loaded.config.fps}};
+      std::cout << j.dump(2) << '\n';
+    } else {
+      PrintText(loaded, m);
+    }
+  });
+}
+
+}  // namespace ph::apps

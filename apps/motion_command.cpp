@@ -1,0 +1,173 @@
+// `pianohands motion SCORE`: both arms' joint angles, fingertips and key depressions per frame.
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <string>
+
+#include "apps/commands.h"
+#include "apps/motion_json.h"
+#include "core/error.h"
+#include "scores/reader.h"
+#include "solver/fingering.h"
+#include "solver/kinematics.h"
+#include "solver/motion_builder.h"
+
+namespace ph::apps {
+namespace {
+
+struct MotionFlags {
+  MotionConfig config;
+  std::string output;
+  bool csv = false;
+};
+
+// One sampled frame: q and fingertip pads per arm (left, right), and the 88 depressions.
+struct Frame {
+  double t = 0;
+  std::array<solver::JointVector, 2> q;
+  std::array<std::array<Eigen::Vector3d, solver::kNumFingers>, 2> pads;
+  std::array<double, solver::kNumKeys> keys{};
+};
+
+Frame SampleFrame(const solver::Motion& motion, const solver::ArmModel& left,
+                  const solver::ArmModel& right, const solver::Keyboard& keyboard, double t,
+                  solver::ArmData* data) {
+  Frame f;
+  f.t = t;
+  std::array<Eigen::Vector3d, 2 * solver::kNumFingers> all;
+  for (int s = 0; s < 2; ++s) {
+    const solver::ArmModel& model = s == 0 ? left : right;
+    f.q[s] = motion.Sample(model.side(), t);
+    solver::ForwardKinematics(model, f.q[s], data);
+    for (int i = 0; i < solver::kNumFingers; ++i)
+      all[s * solver::kNumFingers + i] = f.pads[s][i] = data->p_KP[i];
+  }
+  f.keys = solver::KeyDepressions(keyboard, all);
+  return f;
+}
+
+void WriteCsv(std::ostream& out, const std::vector<Frame>& frames) {
+  out << "t_s";
+  for (const char* arm : {"left", "right"}) {
+    for (std::string_view name : solver::kJointNames)
+      out << ',' << arm << '_' << name << "_rad";
+    for (int i = 1; i <= solver::kNumFingers; ++i)
+      for (const char* axis : {"x", "y", "z"})
+        out << ',' << arm << "_f" << i << '_' << axis << "_m";
+  }
+  for (int p = solver::kLowestPitch; p <= solver::kHighestPitch; ++p)
+    out << ",key_" << p;
+  out << '\n';
+  char buffer[32];
+  auto put = [&](double v) {
+    std::snprintf(buffer, sizeof buffer, ",%.7g", v);
+    out << buffer;
+  };
+  for (const Frame& f : frames) {
+    std::snprintf(buffer, sizeof buffer, "%.6f", f.t);
+    out << buffer;
+    for (int s = 0; s < 2; ++s) {
+      for (int j = 0; j < solver::kNumJoints; ++j)
+        put(f.q[s](j));
+      for (const Eigen::Vector3d& p : f.pads[s])
+        for (int a = 0; a < 3; ++a)
+          put(p(a));
+    }
+    for (double d : f.keys)
+      put(d);
+    out << '\n';
+  }
+}
+
+nlohmann::json FramesJson(const std::vector<Frame>& frames) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const Frame& f : frames) {
+    nlohmann::json frame = {{"t_s", f.t}};
+    for (int s = 0; s < 2; ++s) {
+      nlohmann::json tips = nlohmann::json::array();
+      for (const Eigen::Vector3d& p : f.pads[s])
+        tips.push_back({p.x(), p.y(), p.z()});
+      frame[s == 0 ? "left" : "right"] = {
+          {"q", std::vector<double>(f.q[s].data(), f.q[s].data() + solver::kNumJoints)},
+          {"fingertips", std::move(tips)}};
+    }
+    frame["keys"] = f.keys;
+    out.push_back(std::move(frame));
+  }
+  return out;
+}
+
+void Run(const MotionFlags& flags) {
+  const MotionConfig& c = flags.config;
+  const solver::MotionOptions options = ToMotionOptions(c);
+  const solver::ArmModelOptions arm = ToArmModelOptions(c);
+  scores::Performance p = scores::ReadPerformance(c.score);
+  if (c.ignore_given)
+    for (scores::Note& n : p.notes)
+      n.finger.reset();
+  solver::AssignFingering(p);
+  const solver::ArmModel left(arm, solver::Side::kLeft), right(arm, solver::Side::kRight);
+  const solver::Keyboard& keyboard = solver::DefaultKeyboard();
+  const solver::BuiltMotion built = solver::BuildMotion(p, left, right, keyboard, options);
+  const solver::Motion& motion = built.motion;
+
+  std::vector<Frame> frames;
+  solver::ArmData data;
+  const int count = static_cast<int>(std::floor((motion.end_s() - motion.start_s()) * c.fps)) + 1;
+  for (int k = 0; k < count; ++k)
+    frames.push_back(
+        SampleFrame(motion, left, right, keyboard, motion.start_s() + k / c.fps, &data));
+  for (const std::string& w : motion.warnings)
+    std::fprintf(stderr, "warning: %s\n", w.c_str());
+
+  std::ofstream out(flags.output);
+  if (!out) throw Error(flags.output + ": cannot write");
+  if (flags.csv) {
+    WriteCsv(out, frames);
+    // The effective configuration beside the table.
+    std::ofstream config(flags.output + ".config.json");
+    config << ConfigJson(c, options).dump(2) << '\n';
+  } else {
+    nlohmann::json j;
+    j["config"] = ConfigJson(c, options);
+    j["joint_names"] = solver::kJointNames;
+    j["warnings"] = motion.warnings;
+    j["notes"] = NotesJson(p.notes);
+    j["key_poses"] = KeyPosesJson(motion);
+    j["frames"] = FramesJson(frames);
+    out << j.dump() << '\n';
+  }
+  if (!out) throw Error(flags.output + ": write failed");
+  std::fprintf(stderr, "%s: %zu notes, %zu + %zu key poses, %zu frames, %zu warnings -> %s\n",
+               c.score.c_str(), p.notes.size(), motion.track(solver::Side::kLeft).time_s.size(),
+               motion.track(solver::Side::kRight).time_s.size(), frames.size(),
+               motion.warnings.size(), flags.output.c_str());
+}
+
+}  // namespace
+
+void AddMotionCommand(CLI::App& app) {
+  auto flags = std::make_shared<MotionFlags>();
+  CLI::App* cmd = app.add_subcommand(
+      "motion", "Generate both arms' motion for a score: joint angles, fingertips, key depression");
+  MotionConfig& c = flags->config;
+  cmd->add_option("score", c.score, "MusicXML (.musicxml, .xml) or .mxl file")->required();
+  cmd->add_option("--method", c.method, "IK method: A simple, B weighted, C prior, D both")
+      ->check(CLI::IsMember({"A", "B", "C", "D"}));
+  cmd->add_option("--keyframes", c.keyframes, "Key-frame group: a (no pre-keying) or b")
+      ->check(CLI::IsMember({"a", "b"}));
+  cmd->add_option("--interp", c.interp, "Interpolation between key poses")
+      ->check(CLI::IsMember({"linear", "smooth"}));
+  cmd->add_option("--fps", c.fps, "Frames per second sampled")->check(CLI::Range(1.0, 1000.0));
+  cmd->add_option("--hand", c.hand_config, "Arm-hand model file (config/hand/*.toml)")
+      ->check(CLI::ExistingFile);
+  cmd->add_flag("--ignore-given", c.ignore_given, "Drop the score's fingers and choose all");
+  cmd->add_flag("--csv", flags->csv,
+                "Write a flat CSV table (one row a frame) and OUTPUT.config.json beside it");
+  cmd->add_option("-o,--output", flags->output, "Output file")->required();
+  cmd->callback([flags] { Run(*flags); });
+}
+
+}  // namespace ph::apps

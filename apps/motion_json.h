@@ -1,0 +1,51 @@
+// The motion file of `pianohands motion` (JSON): writing it, and reading back what metrics need.
+#pragma once
+
+#include <nlohmann/json.hpp>
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "scores/performance.h"
+#include "solver/arm_model.h"
+#include "solver/motion.h"
+#include "solver/motion_builder.h"
+#include "solver/motion_metrics.h"
+
+namespace ph::apps {
+
+// The settings a motion was made with; written as the file's "config" object.
+struct MotionConfig {
+  std::string score;
+  std::string method = "C";     // A..D
+  std::string keyframes = "b";  // a | b
+  std::string interp = "linear";
+  double fps = 60;
+  std::string hand_config;  // empty: the built-in defaults (= config/hand/default.toml)
+  bool ignore_given = false;
+};
+
+// "A".."D" → IkMethod; ph::Error otherwise.
+solver::IkMethod MethodFromLetter(const std::string& letter);
+// The MotionOptions of a configuration (key frames group, method, interpolation).
+solver::MotionOptions ToMotionOptions(const MotionConfig& config);
+// The arm model options of a configuration (its hand_config file, or the defaults).
+solver::ArmModelOptions ToArmModelOptions(const MotionConfig& config);
+
+nlohmann::json ConfigJson(const MotionConfig& config, const solver::MotionOptions& options);
+nlohmann::json NotesJson(const std::vector<scores::Note>& notes);
+nlohmann::json KeyPosesJson(const solver::Motion& motion);
+nlohmann::json MetricsJson(const solver::MotionMetrics& metrics);
+
+// What `pianohands metrics` rebuilds from a motion file. Throws ph::Error (with the file's
+// name) on a file that is not a motion file.
+struct LoadedMotion {
+  MotionConfig config;
+  std::vector<scores::Note> notes;
+  std::unique_ptr<solver::Motion> motion;
+  std::vector<std::string> warnings;
+};
+LoadedMotion ReadMotionFile(const std::string& path);
+
+}  // namespace ph::apps

@@ -1,0 +1,52 @@
+// Runs the key-frame planner and the key-pose IK for each hand and assembles the Motion.
+#include "solver/motion_builder.h"
+
+#include "core/check.h"
+
+namespace ph::solver {
+namespace {
+
+// Seconds before its first key frame at which an arm is in its settled rest pose.
+constexpr double kLeadInS = 0.5;
+
+ArmTrack Track(const std::vector<KeyPose>& poses) {
+  ArmTrack track;
+  for (const KeyPose& p : poses) {
+    track.time_s.push_back(p.time_s);
+    track.q.push_back(p.q);
+    track.residual_m.push_back(p.residual_m);
+    track.status.push_back(p.status);
+  }
+  return track;
+}
+
+}  // namespace
+
+BuiltMotion BuildMotion(const scores::Performance& performance, const ArmModel& left,
+                        const ArmModel& right, const Keyboard& keyboard,
+                        const MotionOptions& options) {
+  PH_CHECK(left.side() == Side::kLeft && right.side() == Side::kRight);
+  std::vector<std::string> warnings;
+  std::array<std::vector<KeyFrame>, 2> frames;
+  std::array<std::vector<KeyPose>, 2> poses;
+  for (int s = 0; s < 2; ++s) {
+    const scores::Hand hand = s == 0 ? scores::Hand::kLeft : scores::Hand::kRight;
+    frames[s] = PlanKeyFrames(performance, hand, keyboard, options.key_frames, &warnings);
+    const double first_s = frames[s].empty() ? 0.0 : frames[s].front().time_s;
+    const ArmModel& model = s == 0 ? left : right;
+    // The rest pose with every pad lifted clear of the keys: a frame with no targets.
+    std::vector<KeyFrame> all;
+    all.reserve(frames[s].size() + 1);
+    KeyFrame rest;
+    rest.time_s = first_s - kLeadInS;
+    all.push_back(rest);
+    all.insert(all.end(), frames[s].begin(), frames[s].end());
+    poses[s] = SolveKeyPoses(model, keyboard, &all, model.q_b(), options.key_poses, &warnings);
+    frames[s] = std::move(all);
+  }
+  Motion motion(Track(poses[0]), Track(poses[1]), options.interpolation);
+  motion.warnings = std::move(warnings);
+  return {std::move(motion), std::move(frames), std::move(poses)};
+}
+
+}  // namespace ph::solver

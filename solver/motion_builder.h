@@ -1,0 +1,37 @@
+// From a fingered Performance to a Motion: key frames, key poses and interpolation, both hands.
+#pragma once
+
+#include <array>
+#include <vector>
+
+#include "scores/performance.h"
+#include "solver/arm_model.h"
+#include "solver/key_frames.h"
+#include "solver/key_poses.h"
+#include "solver/keyboard.h"
+#include "solver/motion.h"
+
+namespace ph::solver {
+
+struct MotionOptions {
+  KeyFrameOptions key_frames;  // group b by default; pre_keying = false is group a
+  KeyPoseOptions key_poses;    // key_poses.ik.method: A..D
+  Interpolation interpolation = Interpolation::kLinear;
+};
+
+// The motion and what it was made of; index 0 is the left arm, 1 the right (Side's order).
+struct BuiltMotion {
+  Motion motion;
+  std::array<std::vector<KeyFrame>, 2> frames;
+  std::array<std::vector<KeyPose>, 2> poses;
+};
+
+// Plans and solves both hands of `performance` (every note needs a finger: AssignFingering
+// first). Each arm starts from its rest pose q_b, settled above the keys before the first key
+// frame; an arm without notes stays there. Warnings (unplayable notes, unreachable poses) go to
+// Motion::warnings; nothing throws for an unplayable score.
+BuiltMotion BuildMotion(const scores::Performance& performance, const ArmModel& left,
+                        const ArmModel& right, const Keyboard& keyboard,
+                        const MotionOptions& options);
+
+}  // namespace ph::solver

@@ -1,0 +1,71 @@
+// Quality measures of a Motion against its notes: key presses, onsets, limits, prior, smoothness.
+#pragma once
+
+#include <vector>
+
+#include "scores/performance.h"
+#include "solver/arm_model.h"
+#include "solver/keyboard.h"
+#include "solver/motion.h"
+
+namespace ph::solver {
+
+struct MetricsOptions {
+  double fps = 60;                // frames sampled from Motion::start_s() to end_s()
+  double pressed_fraction = 0.9;  // a key counts as pressed at this fraction of its dip
+  double false_fraction = 0.1;    // a key not being played may not go deeper than this
+  // Per-frame scoring ignores a key within this time of one of its notes' onset or release: the
+  // key is travelling then (pre-keying brings it down over the last ~7 ms before the onset).
+  double transition_tolerance_s = 0.020;
+  // A key struck again at (or within repeat_window_s of) the release of its previous note has
+  // to rise in between: the last repeat_window_s of the previous note are not scored either.
+  double repeat_window_s = 0.100;
+  // A key is "being played" (so its depression is no false press) from the arm's key pose
+  // before the note's onset, or approach_window_s before it if that is earlier (in-between
+  // poses can sit just before an onset), to release_window_s after its release (the return).
+  double approach_window_s = 0.150;
+  double release_window_s = 0.050;
+  // The key "reaches the bottom" when first at this fraction of its deepest depression within
+  // [onset − onset_search_s, onset + onset_search_s / 2] (starting no earlier than the release
+  // of the key's previous note).
+  double bottom_fraction = 0.995;
+  double onset_search_s = 0.15;
+};
+
+struct MotionMetrics {
+  int frames = 0;
+  // Per-frame key presses (frame × key pairs) against the notes.
+  long true_positives = 0, false_positives = 0, false_negatives = 0;
+  double precision = 1, recall = 1, f1 = 1;
+  // Per note: signed time from the score onset to the key reaching the bottom, s (notes that
+  // never reach pressed_fraction are missed and have no error).
+  struct NoteTiming {
+    int pitch = 0;
+    double onset_s = 0;
+    double error_s = 0;  // reaching the bottom − onset_s
+  };
+  std::vector<NoteTiming> onset_errors;  // one per timed note, by key then onset
+  int missed_notes = 0;
+  double mean_abs_onset_error_s = 0, max_abs_onset_error_s = 0;
+  // Frame × key pairs with a key not being played deeper than false_fraction, and the deepest.
+  long false_presses = 0;
+  double max_false_depression = 0;
+  // Frame × arm × joint samples outside the limits.
+  long limit_violations = 0;
+  // Eq. (7) over frames and both arms.
+  double mean_prior_energy = 0, max_prior_energy = 0;
+  // Fingertip pads of both hands, by finite differences at fps: m/s and (m/s³)².
+  double peak_fingertip_speed_mps = 0;
+  double mean_squared_jerk = 0;
+  // Key poses (both arms).
+  int key_poses = 0, unreachable_poses = 0;
+  double mean_ik_residual_m = 0, max_ik_residual_m = 0;
+};
+
+// Measures `motion` against `notes` (the played notes: Performance::notes with fingers; notes
+// off the keyboard are ignored).
+MotionMetrics ComputeMotionMetrics(const Motion& motion, const std::vector<scores::Note>& notes,
+                                   const ArmModel& left, const ArmModel& right,
+                                   const Keyboard& keyboard, const MetricsOptions& options = {});
+
+}  // namespace ph::solver
