@@ -5,17 +5,16 @@
 #include <vector>
 
 #include "apps/commands.h"
-#include "scores/reader.h"
+#include "apps/score_flags.h"
 #include "solver/fingering.h"
 
 namespace ph::apps {
 namespace {
 
 struct FingeringFlags {
-  std::string score;
+  ScoreFlags score;
   bool csv = false;
   bool ignore_given = false;
-  bool as_written = false;
   double hand_length_mm = solver::FingeringOptions{}.hand_length_mm;
 };
 
@@ -53,19 +52,15 @@ void AddFingeringCommand(CLI::App& app) {
   auto flags = std::make_shared<FingeringFlags>();
   CLI::App* cmd = app.add_subcommand(
       "fingering", "Print every note of a score with its finger: given by the score or chosen");
-  cmd->add_option("score", flags->score, "MusicXML (.musicxml, .xml) or compressed .mxl file")
-      ->required();
+  AddScoreFlags(cmd, &flags->score);
   cmd->add_flag("--csv", flags->csv, "Print CSV: onset_s,pitch,hand,finger,source(given|chosen)");
   cmd->add_flag("--ignore-given", flags->ignore_given,
                 "Drop the score's fingers and choose every finger");
-  cmd->add_flag("--as-written", flags->as_written, "Do not unfold repeats, endings and jumps");
   cmd->add_option("--hand-length-mm", flags->hand_length_mm,
                   "Hand length, wrist crease to middle fingertip, mm")
       ->check(CLI::Range(100.0, 300.0));
   cmd->callback([flags] {
-    scores::ReadOptions read;
-    read.unfold_repeats = !flags->as_written;
-    scores::Performance p = scores::ReadPerformance(flags->score, read);
+    scores::Performance p = flags->score.Read();
     if (flags->ignore_given)
       for (scores::Note& n : p.notes)
         n.finger.reset();

@@ -7,34 +7,28 @@
 #include <string>
 
 #include "apps/commands.h"
-#include "scores/reader.h"
+#include "apps/score_flags.h"
 
 namespace ph::apps {
 namespace {
 
 struct InfoFlags {
-  std::string score;
+  ScoreFlags score;
   bool notes = false;
   bool json = false;
-  bool as_written = false;
-  std::string hands = "auto";
 };
 
-scores::ReadOptions ToReadOptions(const InfoFlags& f) {
-  scores::ReadOptions o;
-  o.unfold_repeats = !f.as_written;
-  if (f.hands == "right") o.hands = scores::ReadOptions::HandAssignment::kAllRight;
-  if (f.hands == "left") o.hands = scores::ReadOptions::HandAssignment::kAllLeft;
-  if (f.hands == "swapped") o.hands = scores::ReadOptions::HandAssignment::kSwapped;
-  return o;
-}
-
 nlohmann::json NoteJson(const scores::Note& n) {
-  nlohmann::json j = {{"onset_s", n.onset_s},   {"release_s", n.release_s},
-                      {"pitch", n.pitch},       {"hand", scores::ToString(n.hand)},
-                      {"finger", nullptr},      {"velocity", n.velocity},
-                      {"measure", n.measure_number}, {"voice", n.voice},
-                      {"staff", n.staff},       {"grace", n.grace}};
+  nlohmann::json j = {{"onset_s", n.onset_s},
+                      {"release_s", n.release_s},
+                      {"pitch", n.pitch},
+                      {"hand", scores::ToString(n.hand)},
+                      {"finger", nullptr},
+                      {"velocity", n.velocity},
+                      {"measure", n.measure_number},
+                      {"voice", n.voice},
+                      {"staff", n.staff},
+                      {"grace", n.grace}};
   if (n.finger) j["finger"] = *n.finger;
   return j;
 }
@@ -55,9 +49,11 @@ nlohmann::json PerformanceJson(const scores::Performance& p) {
   j["notes_left"] = p.CountNotes(scores::Hand::kLeft);
   j["notes_fingered"] = p.CountFingered();
   j["notes"] = nlohmann::json::array();
-  for (const auto& n : p.notes) j["notes"].push_back(NoteJson(n));
+  for (const auto& n : p.notes)
+    j["notes"].push_back(NoteJson(n));
   j["warnings"] = nlohmann::json::array();
-  for (const auto& w : p.warnings) j["warnings"].push_back(w.ToString());
+  for (const auto& w : p.warnings)
+    j["warnings"].push_back(w.ToString());
   return j;
 }
 
@@ -74,18 +70,20 @@ void PrintSummary(const scores::Performance& p) {
   std::printf("title:     %s\n", p.title.empty() ? "(none)" : p.title.c_str());
   std::printf("source:    %s\n", p.source.c_str());
   for (const auto& part : p.parts) {
-    std::printf("part:      %s \"%s\" (%d %s)\n", part.id.c_str(), part.name.c_str(),
-                part.staves, part.staves == 1 ? "staff" : "staves");
+    std::printf("part:      %s \"%s\" (%d %s)\n", part.id.c_str(), part.name.c_str(), part.staves,
+                part.staves == 1 ? "staff" : "staves");
   }
   std::printf("tempo:    ");
-  for (const auto& t : p.tempo_map) std::printf(" %.1f bpm at %.2f s;", t.bpm, t.onset_s);
+  for (const auto& t : p.tempo_map)
+    std::printf(" %.1f bpm at %.2f s;", t.bpm, t.onset_s);
   std::printf("\n");
   std::printf("duration:  %.2f s\n", p.duration_s);
   std::printf("notes:     %zu (right hand %d, left hand %d)\n", p.notes.size(),
               p.CountNotes(scores::Hand::kRight), p.CountNotes(scores::Hand::kLeft));
   std::printf("fingered:  %d of %zu\n", p.CountFingered(), p.notes.size());
   std::printf("warnings:  %zu\n", p.warnings.size());
-  for (const auto& w : p.warnings) std::fprintf(stderr, "%s\n", w.ToString().c_str());
+  for (const auto& w : p.warnings)
+    std::fprintf(stderr, "%s\n", w.ToString().c_str());
 }
 
 }  // namespace
@@ -94,17 +92,13 @@ void AddInfoCommand(CLI::App& app) {
   auto flags = std::make_shared<InfoFlags>();
   CLI::App* cmd = app.add_subcommand(
       "info", "Read a score and print its title, parts, tempo map, duration and notes");
-  cmd->add_option("score", flags->score, "MusicXML (.musicxml, .xml) or compressed .mxl file")
-      ->required();
+  AddScoreFlags(cmd, &flags->score);
   cmd->add_flag("--notes", flags->notes,
                 "Print one CSV row per note: onset_s, release_s, pitch, hand, finger, velocity, "
                 "measure, voice, staff");
   cmd->add_flag("--json", flags->json, "Print everything as one JSON document");
-  cmd->add_flag("--as-written", flags->as_written, "Do not unfold repeats, endings and jumps");
-  cmd->add_option("--hands", flags->hands, "Hand assignment")
-      ->check(CLI::IsMember({"auto", "right", "left", "swapped"}));
   cmd->callback([flags] {
-    const scores::Performance p = scores::ReadPerformance(flags->score, ToReadOptions(*flags));
+    const scores::Performance p = flags->score.Read();
     if (flags->json) {
       std::cout << PerformanceJson(p).dump(2) << "\n";
     } else if (flags->notes) {
