@@ -11,6 +11,16 @@ struct Overloaded : Ts... {
 template <class... Ts>
 Overloaded(Ts...) -> Overloaded<Ts...>;
 
+template <class L>
+Color LobeEvalPdf(const L& lobe, const Vec3& wo, const Vec3& wi, float* pdf) {
+  if constexpr (requires { lobe.EvalPdf(wo, wi, pdf); }) {
+    return lobe.EvalPdf(wo, wi, pdf);
+  } else {
+    *pdf = lobe.Pdf(wo, wi);
+    return lobe.Eval(wo, wi);
+  }
+}
+
 }  // namespace
 
 Color Bsdf::Eval(const Vec3& wo, const Vec3& wi) const {
@@ -21,6 +31,18 @@ Color Bsdf::Eval(const Vec3& wo, const Vec3& wi) const {
   const bool reflect = Dot(wi, ng_) * Dot(wo, ng_) > 0;
   if (reflect != SameHemisphere(lo, li)) return {};
   return std::visit([&](const auto& l) { return l.Eval(lo, li); }, lobe_);
+}
+
+Color Bsdf::EvalPdf(const Vec3& wo, const Vec3& wi, float* pdf) const {
+  const Vec3 lo = frame_.ToLocal(wo), li = frame_.ToLocal(wi);
+  *pdf = 0;
+  if (lo.z == 0) return {};
+  const bool reflect = Dot(wi, ng_) * Dot(wo, ng_) > 0;
+  if (reflect != SameHemisphere(lo, li)) {
+    *pdf = std::visit([&](const auto& l) { return l.Pdf(lo, li); }, lobe_);
+    return {};
+  }
+  return std::visit([&](const auto& l) { return LobeEvalPdf(l, lo, li, pdf); }, lobe_);
 }
 
 float Bsdf::Pdf(const Vec3& wo, const Vec3& wi) const {

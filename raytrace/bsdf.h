@@ -82,6 +82,8 @@ struct CoatedLobe {
   float fbar_internal;  // from InternalFresnelAverage(eta), computed when the material is built
   Color Eval(const Vec3& wo, const Vec3& wi) const;
   float Pdf(const Vec3& wo, const Vec3& wi) const;
+  // Eval and Pdf at once, sharing the Fresnel terms, D and Λ(wo): the same numbers, cheaper.
+  Color EvalPdf(const Vec3& wo, const Vec3& wi, float* pdf) const;
   std::optional<BsdfSample> Sample(const Vec3& wo, float uc, Vec2 u) const;
 
  private:
@@ -103,6 +105,8 @@ class Bsdf {
   // f(wo, wi) for world directions (both pointing away from the surface), 1/sr.
   Color Eval(const Vec3& wo, const Vec3& wi) const;
   float Pdf(const Vec3& wo, const Vec3& wi) const;
+  // Eval, with *pdf = Pdf(wo, wi): one change of frame, and the lobes share their terms.
+  Color EvalPdf(const Vec3& wo, const Vec3& wi, float* pdf) const;
   // wi of the result is in world space.
   std::optional<BsdfSample> Sample(const Vec3& wo, float uc, Vec2 u) const;
   // True when every lobe is a delta: light sampling cannot help.

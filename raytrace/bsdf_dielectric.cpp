@@ -151,6 +151,33 @@ float CoatedLobe::Pdf(const Vec3& wo_in, const Vec3& wi_in) const {
   return pdf;
 }
 
+Color CoatedLobe::EvalPdf(const Vec3& wo_in, const Vec3& wi_in, float* pdf_out) const {
+  *pdf_out = 0;
+  if (!SameHemisphere(wo_in, wi_in)) return {};
+  // The terms of Eval and Pdf above, each computed once, in the same order of operations.
+  const Vec3 wo(wo_in.x, wo_in.y, std::abs(wo_in.z)), wi(wi_in.x, wi_in.y, std::abs(wi_in.z));
+  const float fo = FrDielectric(wo.z, eta), fi = FrDielectric(wi.z, eta);
+  const float ps = std::clamp(fo / (fo + (1 - fo) * Luminance(base) + 1e-6f), 0.1f, 0.9f);
+  Color f = (1 - fo) * (1 - fi) / (kPi * eta * eta) * base / (Color(1) - base * fbar_internal);
+  float pdf = (1 - ps) * CosineHemispherePdf(wi.z);
+  if (!distrib.EffectivelySmooth()) {
+    Vec3 wm = wo + wi;
+    if (LengthSquared(wm) > 0) {
+      wm = Normalize(wm);
+      const float d = distrib.D(wm);
+      const float lambda_o = distrib.Lambda(wo), lambda_i = distrib.Lambda(wi);
+      const float fr = FrDielectric(Dot(wo, wm), eta);
+      const float g = 1 / (1 + lambda_o + lambda_i);
+      f += Color(d * g * fr / (4 * wo.z * wi.z));
+      const float cos_om = AbsDot(wo, wm);
+      const float visible = 1 / (1 + lambda_o) / AbsCosTheta(wo) * d * cos_om;
+      pdf += ps * visible / (4 * cos_om);
+    }
+  }
+  *pdf_out = pdf;
+  return f;
+}
+
 std::optional<BsdfSample> CoatedLobe::Sample(const Vec3& wo_in, float uc, Vec2 u) const {
   if (wo_in.z == 0) return std::nullopt;
   const float side = wo_in.z < 0 ? -1.0f : 1.0f;
@@ -169,11 +196,11 @@ std::optional<BsdfSample> CoatedLobe::Sample(const Vec3& wo_in, float uc, Vec2 u
     wi = SampleCosineHemisphere(u);
   }
   wi.z *= side;
-  const float pdf = Pdf(wo_in, wi);
+  float pdf;
+  const Color f = EvalPdf(wo_in, wi, &pdf);
   if (pdf == 0) return std::nullopt;
   const bool glossy = uc < ps;
-  return BsdfSample{Eval(wo_in, wi), wi, pdf,
-                    static_cast<uint8_t>(kReflection | (glossy ? kGlossy : kDiffuse))};
+  return BsdfSample{f, wi, pdf, static_cast<uint8_t>(kReflection | (glossy ? kGlossy : kDiffuse))};
 }
 
 }  // namespace ph::raytrace

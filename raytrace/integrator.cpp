@@ -37,8 +37,9 @@ bool ShadowBlocked(const Scene& scene, const Ray& ray, int target_light) {
 
 Color TracePath(const Scene& scene, Ray ray, Sampler& sampler, const PathOptions& options,
                 FirstHit* first, RayCounts* counts) {
-  RayCounts local_counts;
-  if (!counts) counts = &local_counts;
+  // Counted locally and added to *counts once, on return: the caller's counters may share a
+  // cache line with another thread's, and the loop's stores must not alias the scene.
+  RayCounts local;
   const auto& lights = scene.lights();
   const int num_lights = static_cast<int>(lights.size());
   const float select_pdf = num_lights > 0 ? 1.0f / num_lights : 0;
@@ -52,7 +53,7 @@ Color TracePath(const Scene& scene, Ray ray, Sampler& sampler, const PathOptions
 
   for (int segments = 1;; ++segments) {
     // Find the nearest surface or analytic light along the ray.
-    ++counts->extension;
+    ++local.extension;
     const auto hit = scene.Intersect(ray);
     const LightRayHit light_hit = NearestLight(scene, ray, hit ? hit->t : kFar);
 
@@ -95,15 +96,16 @@ Color TracePath(const Scene& scene, Ray ray, Sampler& sampler, const PathOptions
       const Light& light = *lights[li];
       const auto ls = light.Sample(hit->p, sampler.Get2D());
       if (ls && !IsBlack(ls->L) && ls->pdf > 0) {
-        const Color f = bsdf.Eval(wo, ls->wi) * AbsDot(ls->wi, hit->ns);
+        float bsdf_pdf;
+        const Color f = bsdf.EvalPdf(wo, ls->wi, &bsdf_pdf) * AbsDot(ls->wi, hit->ns);
         if (!IsBlack(f)) {
           // Stop short of area lights: mesh emitters are in the BVH themselves.
           const float tmax = ls->distance >= kFar ? kFar : ls->distance * (1 - 1e-4f);
           const Ray shadow{OffsetRayOrigin(hit->p, hit->ng, ls->wi), ls->wi, tmax};
-          ++counts->shadow;
+          ++local.shadow;
           if (!ShadowBlocked(scene, shadow, li)) {
             const float light_pdf = select_pdf * ls->pdf;
-            const float w = ls->delta ? 1 : PowerHeuristic(light_pdf, bsdf.Pdf(wo, ls->wi));
+            const float w = ls->delta ? 1 : PowerHeuristic(light_pdf, bsdf_pdf);
             radiance += beta * f * ls->L * (w / light_pdf);
           }
         }
@@ -128,6 +130,10 @@ Color TracePath(const Scene& scene, Ray ray, Sampler& sampler, const PathOptions
       if (sampler.Get1D() < q) break;
       beta /= 1 - q;
     }
+  }
+  if (counts) {
+    counts->extension += local.extension;
+    counts->shadow += local.shadow;
   }
   return radiance;
 }

@@ -32,6 +32,7 @@ Material::Material(const MaterialParams& params) : params_(params) {
        !IsFinite(p.conductor_eta) || !IsFinite(p.conductor_k))) {
     Bad(p, "conductor eta must be positive and k non-negative");
   }
+  constant_base_ = !params_.base;
   if (!params_.base) params_.base = MakeConstantTexture(p.base_color);
   alpha_ = p.roughness * p.roughness;
   fbar_internal_ = InternalFresnelAverage(p.ior);
@@ -41,7 +42,7 @@ Lobe Material::MakeLobe(const TextureContext& ctx) const {
   const TrowbridgeReitz distrib(alpha_, alpha_);
   switch (params_.kind) {
     case MaterialKind::kDiffuse: {
-      return DiffuseLobe{params_.base->Eval(ctx)};
+      return DiffuseLobe{Base(ctx)};
     }
     case MaterialKind::kConductor: {
       return ConductorLobe{distrib, params_.conductor_eta, params_.conductor_k};
@@ -55,7 +56,7 @@ Lobe Material::MakeLobe(const TextureContext& ctx) const {
     case MaterialKind::kCoated:
     case MaterialKind::kSkin: {
       // Textures may exceed [0, 1] (HDR files); keep the base physically plausible.
-      const Color base = Min(Max(params_.base->Eval(ctx), Color(0)), Color(1));
+      const Color base = Min(Max(Base(ctx), Color(0)), Color(1));
       return CoatedLobe{distrib, params_.ior, base, fbar_internal_};
     }
   }

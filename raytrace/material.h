@@ -43,7 +43,14 @@ class Material {
   const MaterialParams& params() const { return params_; }
 
  private:
+  // The base colour of the lobe: the texture's value, or base_color when there is no texture
+  // (looked up without the virtual call, a profile hot spot at one hit per path vertex).
+  Color Base(const TextureContext& ctx) const {
+    return constant_base_ ? params_.base_color : params_.base->Eval(ctx);
+  }
+
   MaterialParams params_;
+  bool constant_base_ = false;
   float alpha_ = 0;
   float fbar_internal_ = 0;
 };

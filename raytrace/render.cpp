@@ -10,7 +10,9 @@
 namespace ph::raytrace {
 namespace {
 
-struct TileWork {
+// One thread's tallies, a cache line of its own: counters of two threads sharing a line made
+// every increment a cross-core transfer (false sharing), about a tenth of the render time.
+struct alignas(64) TileWork {
   RayCounts rays;
   uint64_t non_finite = 0;
 };
@@ -76,14 +78,17 @@ Film Render(const Scene& scene, const Camera& camera, const RenderOptions& o, Re
   std::atomic<int> next{0};
   std::vector<TileWork> work(threads);
   auto worker = [&](int t) {
+    // Tallied on this thread's stack and published once, at the end.
+    TileWork local;
     for (int tile = next++; tile < num_tiles; tile = next++) {
       const int x0 = (tile % tiles_x) * o.tile_px, y0 = (tile / tiles_x) * o.tile_px;
       for (int y = y0; y < std::min(y0 + o.tile_px, o.height); ++y) {
         for (int x = x0; x < std::min(x0 + o.tile_px, o.width); ++x) {
-          RenderPixel(scene, camera, filter, o, x, y, &film, &work[t]);
+          RenderPixel(scene, camera, filter, o, x, y, &film, &local);
         }
       }
     }
+    work[t] = local;
   };
   std::vector<std::thread> pool;
   for (int t = 1; t < threads; ++t)

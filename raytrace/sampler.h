@@ -1,6 +1,7 @@
 // A deterministic, well-stratified sampler: hash-based Owen-scrambled, shuffled Sobol points.
 #pragma once
 
+#include <array>
 #include <cstdint>
 
 #include "raytrace/vec.h"
@@ -8,15 +9,69 @@
 namespace ph::raytrace {
 
 // A 32-bit integer hash (a murmur3-style finaliser); the one source of pseudo-randomness.
-uint32_t Hash32(uint32_t x);
-uint32_t HashCombine(uint32_t seed, uint32_t v);
+inline uint32_t Hash32(uint32_t x) {
+  x ^= x >> 16;
+  x *= 0x7feb352du;
+  x ^= x >> 15;
+  x *= 0x846ca68bu;
+  x ^= x >> 16;
+  return x;
+}
+
+inline uint32_t HashCombine(uint32_t seed, uint32_t v) {
+  return Hash32(seed ^ (v + 0x9e3779b9u + (seed << 6) + (seed >> 2)));
+}
+
+namespace sampler_internal {
+
+// Sobol dimension 1 (polynomial x + 1) as four byte tables: the XOR of the generator
+// matrix's columns for each byte of the index, so a point costs four lookups, not 32 steps.
+// Defined in sampler.cpp, built at compile time.
+using ByteTables = std::array<std::array<uint32_t, 256>, 4>;
+extern const ByteTables kSobol1;
+
+inline uint32_t ReverseBits(uint32_t x) {
+  // Reverse the bits within each byte, then the bytes with one bswap.
+  x = ((x >> 1) & 0x55555555u) | ((x & 0x55555555u) << 1);
+  x = ((x >> 2) & 0x33333333u) | ((x & 0x33333333u) << 2);
+  x = ((x >> 4) & 0x0F0F0F0Fu) | ((x & 0x0F0F0F0Fu) << 4);
+  return __builtin_bswap32(x);
+}
+
+// Laine–Karras style permutation with Vegdahl's improved constants: scrambles the bits of a
+// bit-reversed integer so that each bit depends only on the bits below it (Owen's tree).
+inline uint32_t LaineKarras(uint32_t x, uint32_t seed) {
+  x ^= x * 0x3d20adeau;
+  x += seed;
+  x *= (seed >> 16) | 1u;
+  x ^= x * 0x05526c56u;
+  x ^= x * 0x53a22864u;
+  return x;
+}
+
+inline uint32_t NestedUniformScramble(uint32_t x, uint32_t seed) {
+  return ReverseBits(LaineKarras(ReverseBits(x), seed));
+}
+
+inline uint32_t Sobol1(uint32_t index) {
+  return kSobol1[0][index & 0xFF] ^ kSobol1[1][(index >> 8) & 0xFF] ^
+         kSobol1[2][(index >> 16) & 0xFF] ^ kSobol1[3][index >> 24];
+}
+
+inline float ToUnit(uint32_t x) {
+  // 24 bits so the float is exactly representable and strictly below 1.
+  return static_cast<float>(x >> 8) * 0x1p-24f;
+}
+
+}  // namespace sampler_internal
 
 // Points of the first two Sobol dimensions, each pair of dimensions padded with its own index
 // shuffle and Owen scramble (Burley, "Practical Hash-based Owen Scrambling", JCGT 2020). The
 // state is per pixel sample; there is no global state, so any thread order gives the same
 // numbers for the same (seed, frame, pixel, sample index, dimension). Dimensions from
 // kStratifiedDimensions on (deep bounces, where stratification no longer shows) are hashed
-// uniform numbers: a fifth of the cost.
+// uniform numbers: a fifth of the cost. Everything is inline: the integrator draws about a
+// dozen numbers per path vertex, and a call per number showed in the profile.
 class Sampler {
  public:
   Sampler(uint32_t seed, uint32_t frame) : seed_(HashCombine(Hash32(seed), frame)) {}
@@ -26,13 +81,36 @@ class Sampler {
     pixel_seed_ =
         HashCombine(HashCombine(seed_, static_cast<uint32_t>(px)), static_cast<uint32_t>(py));
     index_ = index;
+    index_seed_ = HashCombine(pixel_seed_, index_);
     dimension_ = 0;
   }
 
   // The next sample in [0, 1).
-  float Get1D();
+  float Get1D() {
+    using namespace sampler_internal;
+    if (dimension_ >= kStratifiedDimensions) return ToUnit(HashCombine(index_seed_, dimension_++));
+    // Dimension 0 of Sobol is the index with its bits reversed, so its Owen scramble
+    // Reverse(LK(Reverse(Reverse(i)))) simplifies to Reverse(LK(i)).
+    const uint32_t dim_seed = HashCombine(pixel_seed_, dimension_++);
+    const uint32_t shuffled = NestedUniformScramble(index_, dim_seed);
+    return ToUnit(ReverseBits(LaineKarras(shuffled, Hash32(dim_seed ^ 0xa511e9b3u))));
+  }
+
   // The next two dimensions as one stratified 2-D point in [0, 1)².
-  Vec2 Get2D();
+  Vec2 Get2D() {
+    using namespace sampler_internal;
+    if (dimension_ >= kStratifiedDimensions) {
+      const uint32_t d = dimension_;
+      dimension_ += 2;
+      return {ToUnit(HashCombine(index_seed_, d)), ToUnit(HashCombine(index_seed_, d + 1))};
+    }
+    const uint32_t dim_seed = HashCombine(pixel_seed_, dimension_);
+    dimension_ += 2;
+    const uint32_t shuffled = NestedUniformScramble(index_, dim_seed);
+    const float x = ToUnit(ReverseBits(LaineKarras(shuffled, Hash32(dim_seed ^ 0x63d83595u))));
+    const float y = ToUnit(NestedUniformScramble(Sobol1(shuffled), Hash32(dim_seed ^ 0x9c5f1e2bu)));
+    return {x, y};
+  }
 
   uint32_t dimension() const { return dimension_; }
   // The camera (filter, lens) and the first two bounces get stratified dimensions.
@@ -42,6 +120,8 @@ class Sampler {
   uint32_t seed_;
   uint32_t pixel_seed_ = 0;
   uint32_t index_ = 0;
+  // HashCombine(pixel_seed_, index_), the seed of the hashed dimensions, once per sample.
+  uint32_t index_seed_ = 0;
   uint32_t dimension_ = 0;
 };
 

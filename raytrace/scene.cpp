@@ -116,6 +116,8 @@ void Scene::UpdateMesh(int mesh, std::vector<Vec3> positions, std::vector<Vec3> 
   EmbreeScene& holder = e.prototype ? *e.own : *top_;
   holder.UpdateVertices(e.geometry, e.mesh.positions);
   if (e.prototype) e.own->Commit();
+  // The vectors moved: point the hit table at the new ones.
+  if (committed_) BuildHitTargets();
 }
 
 void Scene::AddLight(std::unique_ptr<Light> light) {
@@ -144,9 +146,24 @@ void Scene::BuildMeshLights() {
   }
 }
 
+void Scene::BuildHitTargets() {
+  hit_targets_.clear();
+  hit_targets_.reserve(top_geometries_.size());
+  for (const TopGeometry& top : top_geometries_) {
+    const InstanceEntry* inst = top.instance ? &instances_[top.index] : nullptr;
+    const int mesh_id = inst ? inst->mesh : top.index;
+    const TriangleMesh& m = meshes_[mesh_id].mesh;
+    hit_targets_.push_back(
+        HitTarget{m.positions.data(), m.normals.empty() ? nullptr : m.normals.data(),
+                  m.uvs.empty() ? nullptr : m.uvs.data(), m.indices.data(), inst ? top.index : -1,
+                  inst ? inst->material : m.material, inst ? -1 : mesh_light_[mesh_id]});
+  }
+}
+
 void Scene::Commit() {
   top_->Commit();
   BuildMeshLights();
+  BuildHitTargets();
   committed_ = true;
 }
 
@@ -165,24 +182,22 @@ std::optional<SurfaceHit> Scene::Intersect(const Ray& ray) const {
   RawHit raw;
   if (!top_->Intersect(RawRay{ray.o, ray.d, 0, ray.tmax}, &raw)) return std::nullopt;
   const bool through_instance = raw.instance != RawHit::kNoInstance;
-  const TopGeometry& top = top_geometries_[through_instance ? raw.instance : raw.geometry];
-  const InstanceEntry* inst = top.instance ? &instances_[top.index] : nullptr;
-  const int mesh_id = inst ? inst->mesh : top.index;
-  const TriangleMesh& m = meshes_[mesh_id].mesh;
-  const uint32_t i0 = m.indices[3 * raw.primitive], i1 = m.indices[3 * raw.primitive + 1],
-                 i2 = m.indices[3 * raw.primitive + 2];
+  const HitTarget& m = hit_targets_[through_instance ? raw.instance : raw.geometry];
+  const InstanceEntry* inst = m.instance >= 0 ? &instances_[m.instance] : nullptr;
+  const uint32_t* tri = m.indices + 3 * static_cast<size_t>(raw.primitive);
+  const uint32_t i0 = tri[0], i1 = tri[1], i2 = tri[2];
   const float b1 = raw.u, b2 = raw.v, b0 = 1 - b1 - b2;
 
   SurfaceHit h;
   h.t = raw.t;
   h.object = static_cast<int>(through_instance ? raw.instance : raw.geometry);
-  h.material = inst ? inst->material : m.material;
-  h.light = inst ? -1 : mesh_light_[mesh_id];
+  h.material = m.material;
+  h.light = m.light;
   // Position from barycentrics in the mesh frame: more precise than o + t d.
   Vec3 p = b0 * m.positions[i0] + b1 * m.positions[i1] + b2 * m.positions[i2];
   Vec3 ng = Cross(m.positions[i1] - m.positions[i0], m.positions[i2] - m.positions[i0]);
   Vec3 ns = ng;
-  if (!m.normals.empty()) ns = b0 * m.normals[i0] + b1 * m.normals[i1] + b2 * m.normals[i2];
+  if (m.normals) ns = b0 * m.normals[i0] + b1 * m.normals[i1] + b2 * m.normals[i2];
   if (inst) {
     p = inst->X_WM.Point(p);
     ng = inst->X_MW.TransposedVector(ng);
@@ -194,7 +209,7 @@ std::optional<SurfaceHit> Scene::Intersect(const Ray& ray) const {
   h.ns = LengthSquared(ns) > 0 ? Normalize(ns) : h.ng;
   // The vertex normals say where the outside is; the geometric normal follows them.
   if (Dot(h.ng, h.ns) < 0) h.ng = -h.ng;
-  if (!m.uvs.empty()) {
+  if (m.uvs) {
     h.uv = {b0 * m.uvs[i0].x + b1 * m.uvs[i1].x + b2 * m.uvs[i2].x,
             b0 * m.uvs[i0].y + b1 * m.uvs[i1].y + b2 * m.uvs[i2].y};
   } else {

@@ -99,8 +99,20 @@ class Scene {
     bool instance;
     int index;
   };
+  // What Intersect needs of a top-level geometry, flattened at Commit so that a hit costs one
+  // lookup instead of four (geometry → instance → mesh entry → vectors).
+  struct HitTarget {
+    const Vec3* positions;
+    const Vec3* normals;  // null when the mesh has none
+    const Vec2* uvs;      // null when the mesh has none
+    const uint32_t* indices;
+    int instance;  // index into instances_, -1 for meshes placed directly in W
+    int material;
+    int light;
+  };
   void Validate(const TriangleMesh& mesh) const;
   void BuildMeshLights();
+  void BuildHitTargets();
 
   std::unique_ptr<EmbreeDevice> device_;
   std::unique_ptr<EmbreeScene> top_;
@@ -108,6 +120,7 @@ class Scene {
   std::vector<MeshEntry> meshes_;
   std::vector<InstanceEntry> instances_;
   std::vector<TopGeometry> top_geometries_;
+  std::vector<HitTarget> hit_targets_;  // per top-level geometry id
   std::vector<std::unique_ptr<Light>> lights_;
   std::vector<const Light*> infinite_;
   std::vector<int> analytic_;

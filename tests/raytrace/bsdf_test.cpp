@@ -224,6 +224,28 @@ TEST(BsdfEnergy, LosslessLobesConserveEnergy) {
   EXPECT_NEAR(sr->pdf + st->pdf, 1, 1e-6);
 }
 
+// EvalPdf shares terms between Eval and Pdf; it must give exactly their numbers, through a
+// tilted shading frame so the geometric-normal test takes both branches.
+TEST(BsdfEvalPdf, EqualsEvalAndPdfExactly) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<float> uni(0, 1);
+  const Vec3 ng = Normalize(Vec3(0.3f, 0.1f, 1));
+  for (const Case& c : Cases()) {
+    const Bsdf bsdf(c.lobe, Frame::FromZ(Vec3(0, 0, 1)), ng);
+    for (int k = 0; k < 2000; ++k) {
+      const Vec3 wo = Direction(2 * uni(rng) - 1, 2 * kPi * uni(rng));
+      const Vec3 wi = Direction(2 * uni(rng) - 1, 2 * kPi * uni(rng));
+      float pdf = -1;
+      const Color f = bsdf.EvalPdf(wo, wi, &pdf);
+      const Color f_ref = bsdf.Eval(wo, wi);
+      ASSERT_EQ(pdf, bsdf.Pdf(wo, wi)) << c.name;
+      ASSERT_EQ(f.x, f_ref.x) << c.name;
+      ASSERT_EQ(f.y, f_ref.y) << c.name;
+      ASSERT_EQ(f.z, f_ref.z) << c.name;
+    }
+  }
+}
+
 TEST(Fresnel, KnownValues) {
   // Normal incidence: ((η − 1)/(η + 1))² = 0.04 for glass.
   EXPECT_NEAR(FrDielectric(1, 1.5f), 0.04f, 1e-6);
