@@ -134,13 +134,17 @@ JointVector LimitedStep(const ArmModel& model, const JointVector& q, const Joint
     const JointVector D = diagonal.cwiseProduct(free);
     const JointVector d = pull.cwiseProduct(free);
     dq = d + dq_fixed;
-    if (rows > 0) {
+    if (rows > 0) Gram(*ws, count, D, &G);
+    // With every joint that moves a constrained point on its limit, G is zero and so would be
+    // the damping below, which is relative to G: y overflowed and D · Jᵀ y gave 0 · inf = NaN
+    // (seen with method B on K. 545). Nothing is left to move the points: the step is the pull
+    // and the clamping alone.
+    if (rows > 0 && G.trace() > 0.0) {
       const StackedVector rhs = ws->e - TimesJ(*ws, count, dq);
-      Gram(*ws, count, D, &G);
       // Damped least squares keeps G positive definite at singular poses. The damping fades
       // with the residual (Levenberg–Marquardt style): damping lets the null-space pull of
       // C/D leak into the constraints by lambda² G⁻¹ J d, which must vanish at convergence.
-      const double mean = G.trace() / rows + 1e-300;
+      const double mean = G.trace() / rows;
       const double fade = std::min(1.0, residual / options.damping_length_m);
       double lambda2 = mean * std::max(options.damping * options.damping * fade * fade, 1e-12);
       G.diagonal().array() += lambda2;

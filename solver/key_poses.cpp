@@ -38,8 +38,9 @@ class PoseSolver {
   KeyPose Solve(const KeyFrame& frame, const JointVector& q0);
   enum Drop { kKeepAll, kDropPreKeying, kDropHolds };
   KeyPose Solve(const KeyFrame& frame, const JointVector& q0, Drop drop);
-  // SolveKeyPose, guarded: a non-finite pose (an IK defect seen with method B) is reported as
-  // unreachable at the start pose instead of poisoning the following frames.
+  // SolveKeyPose from q0, and from q_b when q0 does not reach; guarded: a non-finite pose
+  // (an IK defect, fixed, once seen with method B) is reported as unreachable at the start
+  // pose instead of poisoning the following frames.
   IkResult Ik(const KeyPoseTargets& targets, const JointVector& q0);
   // The clearance active set from `result` (solved for `targets`): pin every free pad lower
   // than clearance_m over the keys within slack_m and re-solve, max_clearance_passes times.
@@ -139,6 +140,17 @@ IkResult PoseSolver::Ik(const KeyPoseTargets& targets, const JointVector& q0) {
   if (in_between_)
     ik.step_tolerance_rad = std::max(ik.step_tolerance_rad, options_.in_between_step_tolerance_rad);
   IkResult result = SolveKeyPose(model_, targets, q0, ik, &ws_);
+  // Newton from the previous pose can stall in a corner of the joint box (a joint on its limit
+  // holding the arm in a worse configuration) short of a pose that is in reach; the rest pose
+  // q_b is a second start before a frame is called out of reach.
+  if (result.status == IkStatus::kUnreachable && q0 != model_.q_b()) {
+    const IkResult rest = SolveKeyPose(model_, targets, model_.q_b(), ik, &ws_);
+    if (rest.status == IkStatus::kConverged && rest.q.allFinite()) {
+      const int iterations = result.iterations;
+      result = rest;
+      result.iterations += iterations;
+    }
+  }
   if (result.q.allFinite() && std::isfinite(result.residual_m)) return result;
   result.q = q0.cwiseMax(model_.lower()).cwiseMin(model_.upper());
   result.status = IkStatus::kUnreachable;

@@ -259,6 +259,42 @@ TEST(Ik, SingularStartAndOutOfReachTargetsStayFinite) {
   }
 }
 
+// Starts in corners of the joint box with targets pushing farther out: every joint that moves a
+// constrained point ends up on its limit within one step, so J D Jᵀ is zero. The damping was
+// relative to it (1e-312, denormal), y overflowed and D Jᵀ y gave 0 · inf = NaN steps (found
+// behind a non-finite pose with method B on K. 545). The result must stay finite, inside the
+// limits, its residual the true one, and never worse than the start.
+TEST(Ik, EveryMovingJointOnItsLimitGivesFiniteSteps) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  for (Side side : {Side::kRight, Side::kLeft}) {
+    const ArmModel model(ArmModelOptions{}, side);
+    for (int trial = 0; trial < 60; ++trial) {
+      JointVector q0, q1;
+      for (int j = 0; j < kNumJoints; ++j) {
+        const double span = model.upper()[j] - model.lower()[j];
+        q0[j] = model.lower()[j] + (unit(rng) < 0.5 ? 0.0 : span);
+        q1[j] = model.lower()[j] + unit(rng) * span;
+      }
+      const unsigned mask = 1 + rng() % 31;
+      KeyPoseTargets targets = TargetsOf(model, q1, mask);
+      for (auto& p : targets.p_KF) {
+        if (p) *p += 0.3 * Eigen::Vector3d(unit(rng) - 0.5, unit(rng) - 0.5, unit(rng) - 0.5);
+      }
+      const double start = WorstDistance(model, q0, targets);
+      for (IkMethod m : kMethods) {
+        IkOptions options;
+        options.method = m;
+        const IkResult r = SolveKeyPose(model, targets, q0, options);
+        ASSERT_TRUE(WithinLimits(model, r.q)) << ToString(m) << " trial " << trial;
+        ASSERT_TRUE(std::isfinite(r.residual_m));
+        EXPECT_NEAR(r.residual_m, WorstDistance(model, r.q, targets), 1e-9);
+        EXPECT_LE(r.residual_m, start + 1e-12);
+      }
+    }
+  }
+}
+
 TEST(Ik, IdentityCovarianceAndWristTargetsWork) {
   ArmModelOptions o;
   o.prior_covariance = PriorCovariance::kIdentity;

@@ -54,9 +54,9 @@ TEST_P(LibraryMotionTest, PlaysTheNotes) {
   // these are the levels reached so far (see the report): the out-of-reach stretches and the
   // left hand's crossing in Für Elise cost the rest.
   EXPECT_EQ(m.limit_violations, 0);
-  EXPECT_GE(m.f1, 0.94);
-  EXPECT_LE(m.missed_notes, 4);
-  EXPECT_LT(m.false_presses, 200);
+  EXPECT_GE(m.f1, 0.959);
+  EXPECT_LE(m.missed_notes, 2);
+  EXPECT_LE(m.false_presses, 105);
   // Most notes reach the bottom within 1 ms of their onset (group a approaches slowly and its
   // "bottom" moment is less sharp).
   std::vector<double> errors;
