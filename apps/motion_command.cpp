@@ -1,6 +1,7 @@
 // `pianohands motion SCORE`: both arms' joint angles, fingertips and key depressions per frame.
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <iostream>
 #include <memory>
@@ -99,6 +100,54 @@ nlohmann::json FramesJson(const std::vector<Frame>& frames) {
   return out;
 }
 
+// Warnings of one kind at neighbouring key poses ("left arm: held keys released early at
+// 3.315 s (out of reach)", then at 3.317 s, …) become one line with the time span and count.
+std::vector<std::string> SummariseWarnings(const std::vector<std::string>& warnings) {
+  struct Run {
+    std::string head, tail;
+    double first_s, last_s;
+    int count;
+  };
+  std::vector<Run> runs;
+  for (const std::string& w : warnings) {
+    const std::size_t at = w.find(" at ");
+    const std::size_t s = at == std::string::npos ? at : w.find(" s", at + 4);
+    char* end = nullptr;
+    const double t = s == std::string::npos ? 0 : std::strtod(w.c_str() + at + 4, &end);
+    if (s == std::string::npos || end != w.c_str() + s) {
+      runs.push_back({w, "", 0, 0, 0});
+      continue;
+    }
+    const std::string head = w.substr(0, at);
+    std::string tail = w.substr(s + 2);
+    // The residual in "(residual 2.8 mm)" varies within a run; keep only its kind.
+    if (const std::size_t r = tail.find(" (residual"); r != std::string::npos)
+      tail = tail.substr(0, r) + " (residual above tolerance)";
+    if (!runs.empty() && runs.back().count > 0 && runs.back().head == head &&
+        runs.back().tail == tail && t - runs.back().last_s < 0.5) {
+      runs.back().last_s = t;
+      ++runs.back().count;
+    } else {
+      runs.push_back({head, tail, t, t, 1});
+    }
+  }
+  std::vector<std::string> lines;
+  char span[96];
+  for (const Run& r : runs) {
+    if (r.count == 0) {
+      lines.push_back(r.head);
+    } else if (r.count == 1) {
+      std::snprintf(span, sizeof span, " at %.3f s", r.first_s);
+      lines.push_back(r.head + span + r.tail);
+    } else {
+      std::snprintf(span, sizeof span, " at %.3f-%.3f s (%d key poses)", r.first_s, r.last_s,
+                    r.count);
+      lines.push_back(r.head + span + r.tail);
+    }
+  }
+  return lines;
+}
+
 void Run(const MotionFlags& flags) {
   const MotionConfig& c = flags.config;
   const solver::MotionOptions options = ToMotionOptions(c);
@@ -119,10 +168,12 @@ void Run(const MotionFlags& flags) {
   for (int k = 0; k < count; ++k)
     frames.push_back(
         SampleFrame(motion, left, right, keyboard, motion.start_s() + k / c.fps, &data));
-  for (const std::string& w : motion.warnings)
+  for (const std::string& w : SummariseWarnings(motion.warnings))
     std::fprintf(stderr, "warning: %s\n", w.c_str());
 
-  std::ofstream out(flags.output);
+  // Written under a temporary name and renamed when complete: never a half-written file.
+  const std::string partial = flags.output + ".partial";
+  std::ofstream out(partial);
   if (!out) throw Error(flags.output + ": cannot write");
   if (flags.csv) {
     WriteCsv(out, frames);
@@ -139,7 +190,15 @@ void Run(const MotionFlags& flags) {
     j["frames"] = FramesJson(frames);
     out << j.dump() << '\n';
   }
-  if (!out) throw Error(flags.output + ": write failed");
+  out.close();
+  if (!out) {
+    std::remove(partial.c_str());
+    throw Error(flags.output + ": write failed");
+  }
+  if (std::rename(partial.c_str(), flags.output.c_str()) != 0) {
+    std::remove(partial.c_str());
+    throw Error(flags.output + ": cannot rename the finished file into place");
+  }
   std::fprintf(stderr, "%s: %zu notes, %zu + %zu key poses, %zu frames, %zu warnings -> %s\n",
                c.score.c_str(), p.notes.size(), motion.track(solver::Side::kLeft).time_s.size(),
                motion.track(solver::Side::kRight).time_s.size(), frames.size(),
