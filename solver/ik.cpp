@@ -22,6 +22,11 @@
 // retried with half the radius and half the prior pull. A and B stop once every target is within
 // tolerance_m; C and D also wait for their null-space motion to fall below step_tolerance_rad.
 // No 0.1 % improvement in stall_iterations iterations means unreachable.
+//
+// A height bound (y_KF_min) is an inequality with an active set: each iteration its pad joins
+// the constrained points while it is below the bound (or within tolerance_m above it), with the
+// x and z rows of its Jacobian and residual zeroed, so only the y row, target y = bound, acts.
+// An inactive bound adds no row and leaves the step exactly as without it.
 #include "solver/ik.h"
 
 #include <Eigen/Cholesky>
@@ -54,12 +59,13 @@ JointVector MethodDiagonal(const ArmModel& model, IkMethod method, bool* prior) 
   return JointVector::Ones();
 }
 
-// e = targets − points, and the largest point distance.
+// e = targets − points (zero x, z for height-only points), and the largest point distance.
 double Residual(int count, IkWorkspace* ws) {
   ws->e.resize(3 * count);
   double worst = 0.0;
   for (int i = 0; i < count; ++i) {
-    const Eigen::Vector3d d = ws->targets[i] - ws->data.p_KP[ws->points[i]];
+    Eigen::Vector3d d = ws->targets[i] - ws->data.p_KP[ws->points[i]];
+    if (ws->height_only[i]) d.x() = d.z() = 0.0;
     ws->e.segment<3>(3 * i) = d;
     worst = std::max(worst, d.norm());
   }
@@ -126,6 +132,10 @@ JointVector LimitedStep(const ArmModel& model, const JointVector& q, const Joint
                         const JointVector& pull, int count, double residual,
                         const IkOptions& options, IkWorkspace* ws) {
   const int rows = 3 * count;
+  // The damping is relative to the mean diagonal of G over the rows that constrain something.
+  int live_rows = 0;
+  for (int i = 0; i < count; ++i)
+    live_rows += ws->height_only[i] ? 1 : 3;
   JointVector free = JointVector::Ones();
   JointVector dq_fixed = JointVector::Zero();
   JointVector dq = JointVector::Zero();
@@ -144,7 +154,7 @@ JointVector LimitedStep(const ArmModel& model, const JointVector& q, const Joint
       // Damped least squares keeps G positive definite at singular poses. The damping fades
       // with the residual (Levenberg–Marquardt style): damping lets the null-space pull of
       // C/D leak into the constraints by lambda² G⁻¹ J d, which must vanish at convergence.
-      const double mean = G.trace() / rows;
+      const double mean = G.trace() / live_rows;
       const double fade = std::min(1.0, residual / options.damping_length_m);
       double lambda2 = mean * std::max(options.damping * options.damping * fade * fade, 1e-12);
       G.diagonal().array() += lambda2;
@@ -206,6 +216,40 @@ void CheckTarget(const ArmModel& model, const Eigen::Vector3d& p, int finger) {
   }
 }
 
+void CheckHeight(const ArmModel& model, double y, int finger) {
+  if (!(std::abs(y - model.p_KS().y()) <= 2.0 * model.reach_m())) {
+    std::ostringstream message;
+    message << "IK height bound for finger " << finger << " at y = " << y
+            << " m in K is not a usable height (the arm reaches " << model.reach_m()
+            << " m from its shoulder); check the keyboard layout";
+    throw Error(message.str());
+  }
+}
+
+// Appends the active height bounds to the `fixed` point targets; returns the point count.
+int ActivateHeightBounds(const KeyPoseTargets& targets, int fixed, double tolerance_m,
+                         IkWorkspace* ws) {
+  int count = fixed;
+  for (int f = 0; f < kNumFingers; ++f) {
+    if (!targets.y_KF_min[f] || targets.p_KF[f]) continue;
+    const Eigen::Vector3d& p = ws->data.p_KP[f];
+    if (p.y() >= *targets.y_KF_min[f] + tolerance_m) continue;
+    ws->points[count] = f;
+    ws->height_only[count] = true;
+    ws->targets[count++] = Eigen::Vector3d(p.x(), *targets.y_KF_min[f], p.z());
+  }
+  return count;
+}
+
+// Zeroes the x and z rows of the height-only points' Jacobian blocks.
+void KeepHeightRows(int count, IkWorkspace* ws) {
+  for (int i = 0; i < count; ++i) {
+    if (!ws->height_only[i]) continue;
+    ws->J.row(3 * i).setZero();
+    ws->J.row(3 * i + 2).setZero();
+  }
+}
+
 }  // namespace
 
 std::string ToString(IkMethod method) {
@@ -240,13 +284,18 @@ IkResult SolveKeyPose(const ArmModel& model, const KeyPoseTargets& targets, cons
     if (!targets.p_KF[f]) continue;
     CheckTarget(model, *targets.p_KF[f], f + 1);
     ws->points[count] = f;
+    ws->height_only[count] = false;
     ws->targets[count++] = *targets.p_KF[f];
   }
   if (targets.p_KW) {
     CheckTarget(model, *targets.p_KW, 0);
     ws->points[count] = kWristPoint;
+    ws->height_only[count] = false;
     ws->targets[count++] = *targets.p_KW;
   }
+  const int fixed = count;
+  for (int f = 0; f < kNumFingers; ++f)
+    if (targets.y_KF_min[f] && !targets.p_KF[f]) CheckHeight(model, *targets.y_KF_min[f], f + 1);
 
   bool prior = false;
   const JointVector diagonal = MethodDiagonal(model, options.method, &prior);
@@ -265,6 +314,7 @@ IkResult SolveKeyPose(const ArmModel& model, const KeyPoseTargets& targets, cons
   for (;; ++iteration) {
     // Where the points are, how far from their targets.
     ForwardKinematics(model, q, &ws->data);
+    count = ActivateHeightBounds(targets, fixed, options.tolerance_m, ws);
     residual = Residual(count, ws);
 
     // Backtracking: a step that made the residual worse is undone and retried with half the
@@ -295,6 +345,7 @@ IkResult SolveKeyPose(const ArmModel& model, const KeyPoseTargets& targets, cons
 
     // The step, limited to the box and to the trust radius.
     ComputeStackedJacobian(model, ws->data, ws->points.data(), count, &ws->J);
+    KeepHeightRows(count, ws);
     JointVector dq =
         MethodStep(model, q, diagonal, prior, pull_scale, count, residual, options, ws);
     const double largest = dq.cwiseAbs().maxCoeff();

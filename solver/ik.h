@@ -40,9 +40,13 @@ struct IkOptions {
 };
 
 // Fingertip targets in K for any subset of fingers 1..5 (index 0..4), and optionally the wrist.
+// y_KF_min bounds a pad's height only (y in K, m, pad above the key tops): an inequality, a
+// one-row constraint active while the pad is below it, the pad's x and z left free. It is
+// ignored for a finger that also has a point target.
 struct KeyPoseTargets {
   std::array<std::optional<Eigen::Vector3d>, kNumFingers> p_KF;  // m
   std::optional<Eigen::Vector3d> p_KW;                           // m
+  std::array<std::optional<double>, kNumFingers> y_KF_min;       // m
 };
 
 enum class IkStatus {
@@ -54,7 +58,8 @@ struct IkResult {
   JointVector q;  // rad, always within the model's limits and finite
   IkStatus status = IkStatus::kUnreachable;
   int iterations = 0;
-  double residual_m = 0.0;  // largest distance of a constrained point from its target
+  // Largest distance of a constrained point from its target, or of a pad below its height bound.
+  double residual_m = 0.0;
 };
 
 // The scratch space of one solve; allocate once and reuse (the solve allocates nothing).
@@ -62,8 +67,11 @@ struct IkWorkspace {
   ArmData data;
   StackedJacobian J;
   StackedVector e;
+  // The constrained points of this iteration: the point targets, then the active height bounds
+  // (their x and z rows of J and e zeroed).
   std::array<int, kNumPoints> points;
   std::array<Eigen::Vector3d, kNumPoints> targets;
+  std::array<bool, kNumPoints> height_only;
 };
 
 // Solves for q from the start pose q0 (the previous key pose in a motion; clamped into the

@@ -43,9 +43,11 @@ class PoseSolver {
   // pose instead of poisoning the following frames.
   IkResult Ik(const KeyPoseTargets& targets, const JointVector& q0);
   // The clearance active set from `result` (solved for `targets`): pin every free pad lower
-  // than clearance_m over the keys within slack_m and re-solve, max_clearance_passes times.
+  // than clearance_m over the keys within slack_m at its (x, z) at that height, or with
+  // `height_only` bound its height alone (KeyPoseTargets::y_KF_min, x and z free), and
+  // re-solve, max_clearance_passes times.
   IkResult Clear(KeyPoseTargets targets, IkResult result, double clearance_m, double slack_m,
-                 KeyPose* pose);
+                 bool height_only, KeyPose* pose);
   // Records a pose kept in the motion: an unreachable one becomes a warning.
   void Accept(const KeyPose& pose);
   // Appends the in-between frames and poses that (a, b) needs, in time order, bisecting where
@@ -101,12 +103,18 @@ KeyPose PoseSolver::Solve(const KeyFrame& frame, const JointVector& q0, Drop dro
   pose.time_s = frame.time_s;
   const IkResult free = Ik(targets, q0);
   pose.iterations = free.iterations;
-  // The clearance active set; when pinning makes the frame unreachable, pin lower (only above
-  // the key right under the pad, 1 mm).
-  IkResult result = Clear(targets, free, options_.clearance_m, options_.clearance_slack_m, &pose);
-  if (result.status == IkStatus::kUnreachable && free.status == IkStatus::kConverged) {
+  // The clearance active set. Pinning a pad at a point keeps it where it was, and usually
+  // reaches; in a stretch that point is often out of reach, so only its height is bounded
+  // next (x and z free), and when even that fails, lower (only above the key right under the
+  // pad, 1 mm).
+  IkResult result = Clear(targets, free, options_.clearance_m, options_.clearance_slack_m,
+                          /*height_only=*/false, &pose);
+  for (int lower = 0; lower < 2; ++lower) {
+    if (result.status != IkStatus::kUnreachable || free.status != IkStatus::kConverged) break;
     pose.pinned = 0;
-    result = Clear(targets, free, std::min(options_.clearance_m, 0.001), 0.0, &pose);
+    result =
+        Clear(targets, free, lower ? std::min(options_.clearance_m, 0.001) : options_.clearance_m,
+              lower ? 0.0 : options_.clearance_slack_m, /*height_only=*/true, &pose);
   }
   pose.q = result.q;
   pose.status = result.status;
@@ -115,7 +123,7 @@ KeyPose PoseSolver::Solve(const KeyFrame& frame, const JointVector& q0, Drop dro
 }
 
 IkResult PoseSolver::Clear(KeyPoseTargets targets, IkResult result, double clearance_m,
-                           double slack_m, KeyPose* pose) {
+                           double slack_m, bool height_only, KeyPose* pose) {
   for (int pass = 0; pass < options_.max_clearance_passes; ++pass) {
     ForwardKinematics(model_, result.q, &data_);
     bool added = false;
@@ -124,8 +132,14 @@ IkResult PoseSolver::Clear(KeyPoseTargets targets, IkResult result, double clear
       const Eigen::Vector3d& p = data_.p_KP[f];
       const double floor = KeyTopBelow(keyboard_, p.x(), p.z(), slack_m) + clearance_m;
       if (p.y() >= floor - 1e-6) continue;
-      targets.p_KF[f] = Eigen::Vector3d(p.x(), floor, p.z());
-      ++pose->pinned;
+      // A bounded pad that slid over a higher key gets that key's floor.
+      if (targets.y_KF_min[f] && *targets.y_KF_min[f] >= floor - 1e-6) continue;
+      if (!targets.y_KF_min[f]) ++pose->pinned;
+      if (height_only) {
+        targets.y_KF_min[f] = floor;
+      } else {
+        targets.p_KF[f] = Eigen::Vector3d(p.x(), floor, p.z());
+      }
       added = true;
     }
     if (!added) break;
@@ -156,9 +170,12 @@ IkResult PoseSolver::Ik(const KeyPoseTargets& targets, const JointVector& q0) {
   result.status = IkStatus::kUnreachable;
   ForwardKinematics(model_, result.q, &data_);
   result.residual_m = 0;
-  for (int f = 0; f < kNumFingers; ++f)
+  for (int f = 0; f < kNumFingers; ++f) {
     if (targets.p_KF[f])
       result.residual_m = std::max(result.residual_m, (*targets.p_KF[f] - data_.p_KP[f]).norm());
+    else if (targets.y_KF_min[f])
+      result.residual_m = std::max(result.residual_m, *targets.y_KF_min[f] - data_.p_KP[f].y());
+  }
   return result;
 }
 

@@ -14,10 +14,11 @@ namespace ph::solver {
 struct KeyPoseOptions {
   IkOptions ik;
   // Free fingertip pads (no target at the frame) must stay this far above the key tops below
-  // them (within clearance_slack_m sideways), m. The IK takes only equality targets, so this
-  // inequality is an active set: solve, pin every free pad found lower than key top +
-  // clearance_m to its (x, z) at exactly that height, re-solve from there, up to
-  // max_clearance_passes times.
+  // them (within clearance_slack_m sideways), m. An active set: solve, pin every free pad found
+  // lower than key top + clearance_m to its (x, z) at exactly that height, re-solve from there,
+  // up to max_clearance_passes times. Where that point is out of reach (a stretch), the pose is
+  // solved again from the free one with only the pads' heights bounded (IK height-only
+  // inequalities, x and z free) before anything is let go.
   double clearance_m = 0.004;
   double clearance_slack_m = 0.008;
   int max_clearance_passes = 4;
@@ -41,7 +42,7 @@ struct KeyPose {
   IkStatus status = IkStatus::kConverged;
   double residual_m = 0;  // the IK's largest distance of a constrained pad from its target
   int iterations = 0;     // summed over the clearance passes
-  int pinned = 0;         // free pads pinned above the key tops
+  int pinned = 0;         // free pads pinned (or height-bounded) above the key tops
   // The frame's held keys were out of reach together with its other targets and were let go.
   bool released_holds = false;
 };

@@ -123,6 +123,74 @@ TEST(Ik, WarmStartAtTheSolutionTakesNoStep) {
   EXPECT_EQ(SolveKeyPose(model, targets, truth, options).q, first.q);
 }
 
+// A height bound above where the free pad would end: every method lifts the pad to the bound
+// (one y row) while the point targets stay met and the pad's x and z move freely.
+TEST(Ik, HeightBoundIsMetWithThePadsXAndZFree) {
+  const ArmModel model(ArmModelOptions{}, Side::kRight);
+  std::mt19937 rng(7);
+  IkWorkspace ws;
+  ArmData data;
+  for (int trial = 0; trial < 40; ++trial) {
+    const JointVector truth = NearbyPose(model, &rng, 0.5);
+    KeyPoseTargets targets = TargetsOf(model, truth, 0b10001);  // fingers 1 and 5
+    for (IkMethod m : kMethods) {
+      IkOptions options;
+      options.method = m;
+      const IkResult free = SolveKeyPose(model, targets, model.q_b(), options, &ws);
+      ASSERT_EQ(free.status, IkStatus::kConverged);
+      ForwardKinematics(model, free.q, &data);
+      const Eigen::Vector3d p_free = data.p_KP[2];
+      KeyPoseTargets bounded = targets;
+      bounded.y_KF_min[2] = p_free.y() + 0.008;
+      const IkResult r = SolveKeyPose(model, bounded, model.q_b(), options, &ws);
+      ASSERT_EQ(r.status, IkStatus::kConverged) << ToString(m) << " trial " << trial;
+      ForwardKinematics(model, r.q, &data);
+      EXPECT_GE(data.p_KP[2].y(), *bounded.y_KF_min[2] - options.tolerance_m);
+      EXPECT_LE(WorstDistance(model, r.q, bounded), options.tolerance_m);
+      EXPECT_TRUE(WithinLimits(model, r.q));
+      // Had the IK fixed the point (x, bound, z) of the free pose, x and z would not move.
+      const double sideways =
+          std::hypot(data.p_KP[2].x() - p_free.x(), data.p_KP[2].z() - p_free.z());
+      EXPECT_GT(sideways, 10 * options.tolerance_m) << ToString(m) << " trial " << trial;
+    }
+  }
+}
+
+// A bound the pad never comes near adds no row: the solve is bit for bit the one without it.
+// A height bound on a finger with a point target is ignored.
+TEST(Ik, InactiveHeightBoundChangesNothing) {
+  const ArmModel model(ArmModelOptions{}, Side::kLeft);
+  std::mt19937 rng(5);
+  IkWorkspace ws;
+  for (int trial = 0; trial < 20; ++trial) {
+    const JointVector truth = NearbyPose(model, &rng);
+    const KeyPoseTargets targets = TargetsOf(model, truth, 0b00111);
+    KeyPoseTargets bounded = targets;
+    bounded.y_KF_min[0] = -10.0;  // finger 1 has a point target
+    bounded.y_KF_min[3] = model.p_KS().y() - 1.5 * model.reach_m();
+    bounded.y_KF_min[4] = model.p_KS().y() - 1.5 * model.reach_m();
+    for (IkMethod m : kMethods) {
+      IkOptions options;
+      options.method = m;
+      const IkResult a = SolveKeyPose(model, targets, model.q_b(), options, &ws);
+      const IkResult b = SolveKeyPose(model, bounded, model.q_b(), options, &ws);
+      EXPECT_EQ(a.q, b.q) << ToString(m) << " trial " << trial;
+      EXPECT_EQ(a.iterations, b.iterations);
+      EXPECT_EQ(a.residual_m, b.residual_m);
+      EXPECT_EQ(a.status, b.status);
+    }
+  }
+}
+
+TEST(Ik, BadHeightBoundIsAnError) {
+  const ArmModel model(ArmModelOptions{}, Side::kRight);
+  KeyPoseTargets targets;
+  targets.y_KF_min[1] = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THROW(SolveKeyPose(model, targets, model.q_b(), IkOptions{}), Error);
+  targets.y_KF_min[1] = 100.0;
+  EXPECT_THROW(SolveKeyPose(model, targets, model.q_b(), IkOptions{}), Error);
+}
+
 TEST(Ik, WeightedPriorDiffersFromPriorOnlyThroughW) {
   ArmModelOptions unit;
   for (JointParameters& p : unit.joints)

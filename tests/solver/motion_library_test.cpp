@@ -54,7 +54,7 @@ TEST_P(LibraryMotionTest, PlaysTheNotes) {
   // these are the levels reached so far (see the report): the out-of-reach stretches and the
   // left hand's crossing in Für Elise cost the rest.
   EXPECT_EQ(m.limit_violations, 0);
-  EXPECT_GE(m.f1, 0.959);
+  EXPECT_GE(m.f1, 0.964);
   EXPECT_LE(m.missed_notes, 2);
   EXPECT_LE(m.false_presses, 105);
   // Most notes reach the bottom within 1 ms of their onset (group a approaches slowly and its
