@@ -64,6 +64,32 @@ TEST(IkAllocation, SolveAllocatesNothing) {
   }
 }
 
+TEST(IkAllocation, SolveWithHeightBoundsAllocatesNothing) {
+  const ArmModel model(ArmModelOptions{}, Side::kRight);
+  IkWorkspace ws;
+  ForwardKinematics(model, model.q_b(), &ws.data);
+  // Fingers 2 and 3 keep their rest positions; 4 and 5 must rise 5 mm: active height rows.
+  KeyPoseTargets targets;
+  for (int f : {1, 2})
+    targets.p_KF[f] = ws.data.p_KP[f];
+  for (int f : {3, 4})
+    targets.y_KF_min[f] = ws.data.p_KP[f].y() + 0.005;
+  for (IkMethod method :
+       {IkMethod::kSimple, IkMethod::kWeighted, IkMethod::kPrior, IkMethod::kWeightedPrior}) {
+    IkOptions options;
+    options.method = method;
+    const long before = allocations.load();
+    const IkResult result = SolveKeyPose(model, targets, model.q_b(), options, &ws);
+    const long after = allocations.load();
+    EXPECT_EQ(after - before, 0) << ToString(method);
+    EXPECT_EQ(result.status, IkStatus::kConverged) << ToString(method);
+    ForwardKinematics(model, result.q, &ws.data);
+    for (int f : {3, 4})
+      EXPECT_GE(ws.data.p_KP[f].y(), *targets.y_KF_min[f] - options.tolerance_m)
+          << ToString(method);
+  }
+}
+
 TEST(IkAllocation, CounterSeesHeapAllocations) {
   // The counter itself works: a vector that must grow is seen.
   const long before = allocations.load();
