@@ -2,6 +2,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <memory>
@@ -9,6 +10,7 @@
 
 #include "apps/commands.h"
 #include "apps/motion_json.h"
+#include "core/atomic_file.h"
 #include "core/error.h"
 #include "scores/reader.h"
 #include "solver/fingering.h"
@@ -172,33 +174,26 @@ void Run(const MotionFlags& flags) {
     std::fprintf(stderr, "warning: %s\n", w.c_str());
 
   // Written under a temporary name and renamed when complete: never a half-written file.
-  const std::string partial = flags.output + ".partial";
-  std::ofstream out(partial);
-  if (!out) throw Error(flags.output + ": cannot write");
-  if (flags.csv) {
-    WriteCsv(out, frames);
-    // The effective configuration beside the table.
-    std::ofstream config(flags.output + ".config.json");
-    config << ConfigJson(c, options).dump(2) << '\n';
-  } else {
-    nlohmann::json j;
-    j["config"] = ConfigJson(c, options);
-    j["joint_names"] = solver::kJointNames;
-    j["warnings"] = motion.warnings;
-    j["notes"] = NotesJson(p.notes);
-    j["key_poses"] = KeyPosesJson(motion);
-    j["frames"] = FramesJson(frames);
-    out << j.dump() << '\n';
-  }
-  out.close();
-  if (!out) {
-    std::remove(partial.c_str());
-    throw Error(flags.output + ": write failed");
-  }
-  if (std::rename(partial.c_str(), flags.output.c_str()) != 0) {
-    std::remove(partial.c_str());
-    throw Error(flags.output + ": cannot rename the finished file into place");
-  }
+  WriteAtomically(flags.output, [&](const std::filesystem::path& tmp) {
+    std::ofstream out(tmp);
+    if (flags.csv) {
+      WriteCsv(out, frames);
+    } else {
+      nlohmann::json j;
+      j["config"] = ConfigJson(c, options);
+      j["joint_names"] = solver::kJointNames;
+      j["warnings"] = motion.warnings;
+      j["notes"] = NotesJson(p.notes);
+      j["key_poses"] = KeyPosesJson(motion);
+      j["frames"] = FramesJson(frames);
+      out << j.dump() << '\n';
+    }
+    out.close();
+    if (!out) throw Error(flags.output + ": cannot write");
+  });
+  // The effective configuration beside the table.
+  if (flags.csv)
+    WriteFileAtomically(flags.output + ".config.json", ConfigJson(c, options).dump(2) + "\n");
   std::fprintf(stderr, "%s: %zu notes, %zu + %zu key poses, %zu frames, %zu warnings -> %s\n",
                c.score.c_str(), p.notes.size(), motion.track(solver::Side::kLeft).time_s.size(),
                motion.track(solver::Side::kRight).time_s.size(), frames.size(),

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "apps/commands.h"
+#include "core/atomic_file.h"
 #include "core/error.h"
 #include "solver/thurstone.h"
 
@@ -77,17 +78,6 @@ void PrintTable(const solver::ThurstoneResult& r, const ThurstoneFlags& f, int j
   }
 }
 
-// Writes `text` to `path` through a temporary name, so a failed run leaves no partial file.
-void WriteAtomically(const std::filesystem::path& path, const std::string& text) {
-  const std::filesystem::path tmp = path.string() + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary);
-    out << text;
-    if (!out) throw Error(SourceLocation{path.string()}, "cannot write the file");
-  }
-  std::filesystem::rename(tmp, path);
-}
-
 void WriteCsv(const solver::ThurstoneResult& r, const std::string& path) {
   std::string text = "pattern,scale,ci_low,ci_high\n";
   char line[256];
@@ -97,7 +87,7 @@ void WriteCsv(const solver::ThurstoneResult& r, const std::string& path) {
     std::snprintf(line, sizeof line, ",%.6f,%.6f,%.6f\n", r.scale(i), lo, hi);
     text += r.patterns[i] + line;
   }
-  WriteAtomically(path, text);
+  WriteFileAtomically(path, text);
 }
 
 // An 8-bit RGB canvas with the few primitives the plot needs.
@@ -210,11 +200,10 @@ void WritePng(const solver::ThurstoneResult& r, const std::string& path) {
                   "cannot draw text (" + image.geterror() + "): install fonts-dejavu-core");
     }
   }
-  const std::string tmp = path + ".tmp.png";
-  if (!image.write(tmp, OIIO::TypeDesc::UINT8, "png")) {
-    throw Error(SourceLocation{path}, "cannot write the PNG: " + image.geterror());
-  }
-  std::filesystem::rename(tmp, path);
+  WriteAtomically(path, [&](const std::filesystem::path& tmp) {
+    if (!image.write(tmp.string(), OIIO::TypeDesc::UINT8, "png"))
+      throw Error(SourceLocation{path}, "cannot write the PNG: " + image.geterror());
+  });
 }
 
 }  // namespace

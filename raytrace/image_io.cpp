@@ -2,12 +2,12 @@
 #include "raytrace/image_io.h"
 
 #include <OpenImageIO/imageio.h>
-#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
 #include <system_error>
 
+#include "core/atomic_file.h"
 #include "core/error.h"
 
 namespace ph::raytrace {
@@ -17,23 +17,12 @@ namespace fs = std::filesystem;
 
 void WriteThenRename(const std::string& path, const OIIO::ImageSpec& spec, OIIO::TypeDesc data_type,
                      const void* data) {
-  const std::string tmp = TemporaryPathFor(path);
-  {
-    auto out = OIIO::ImageOutput::create(tmp);
+  WriteAtomically(path, [&](const fs::path& tmp) {
+    auto out = OIIO::ImageOutput::create(tmp.string());
     if (!out) throw Error(SourceLocation{path}, "no image writer: " + OIIO::geterror());
-    if (!out->open(tmp, spec) || !out->write_image(data_type, data) || !out->close()) {
-      const std::string why = out->geterror();
-      std::error_code ec;
-      fs::remove(tmp, ec);
-      throw Error(SourceLocation{path}, "cannot write the image: " + why);
-    }
-  }
-  std::error_code ec;
-  fs::rename(tmp, path, ec);
-  if (ec) {
-    fs::remove(tmp, ec);
-    throw Error(SourceLocation{path}, "cannot rename the finished image into place");
-  }
+    if (!out->open(tmp.string(), spec) || !out->write_image(data_type, data) || !out->close())
+      throw Error(SourceLocation{path}, "cannot write the image: " + out->geterror());
+  });
 }
 
 // OpenEXR stores matrices for row vectors (p' = p M): the transpose of ours.
@@ -47,13 +36,6 @@ void SetMatrix(OIIO::ImageSpec* spec, const char* name, const float m[16]) {
 }
 
 }  // namespace
-
-std::string TemporaryPathFor(const std::string& path) {
-  const fs::path p(path);
-  const std::string name =
-      "." + p.stem().string() + ".tmp" + std::to_string(getpid()) + p.extension().string();
-  return (p.parent_path() / name).string();
-}
 
 void WriteExr(const std::string& path, const Film& film, const ExrMetadata& meta) {
   const int nc = 12;

@@ -36,7 +36,4 @@ void WritePng(const std::string& path, int width, int height, const std::vector<
 // tests and golden images. Throws ph::Error when the file cannot be read.
 std::vector<Color> ReadRgb(const std::string& path, int* width, int* height);
 
-// The temporary name a file is written under before the rename: same folder and extension.
-std::string TemporaryPathFor(const std::string& path);
-
 }  // namespace ph::raytrace
