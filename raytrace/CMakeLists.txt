@@ -4,6 +4,7 @@ add_library(ph_raytrace
   bsdf_dielectric.cpp
   bsdf_lobes.cpp
   camera.cpp
+  denoiser.cpp
   display.cpp
   distribution.cpp
   embree_device.cpp
@@ -18,6 +19,7 @@ add_library(ph_raytrace
   render.cpp
   sampler.cpp
   scene.cpp
+  subsurface.cpp
   texture.cpp
   vec.cpp
 )

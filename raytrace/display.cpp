@@ -5,6 +5,8 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
+#include <system_error>
 
 #include "core/error.h"
 
@@ -32,12 +34,24 @@ float SrgbEncode(float v) {
   return v <= 0.0031308f ? 12.92f * v : 1.055f * std::pow(v, 1 / 2.4f) - 0.055f;
 }
 
+std::string InstalledOcioConfig() {
+  // Where Debian's blender-data puts Blender's colour management (Filmic, Troy Sobotka).
+  static const char* const kConfigs[] = {
+      "/usr/share/blender/datafiles/colormanagement/config.ocio"};
+  for (const char* c : kConfigs) {
+    std::error_code ec;
+    if (std::filesystem::is_regular_file(c, ec)) return c;
+  }
+  return "";
+}
+
 DisplayTransform::DisplayTransform(const DisplayOptions& o)
     : exposure_(std::exp2(o.exposure_stops)) {
   std::string path = o.ocio_config;
   if (path.empty()) {
     if (const char* env = std::getenv("OCIO")) path = env;
   }
+  if (path.empty() && o.use_installed_config) path = InstalledOcioConfig();
   if (path.empty()) {
     description_ = "built-in neutral curve + sRGB";
     return;
@@ -45,7 +59,13 @@ DisplayTransform::DisplayTransform(const DisplayOptions& o)
   try {
     OCIO::ConstConfigRcPtr config = OCIO::Config::CreateFromFile(path.c_str());
     const std::string display = o.display.empty() ? config->getDefaultDisplay() : o.display;
-    const std::string view = o.view.empty() ? config->getDefaultView(display.c_str()) : o.view;
+    std::string view = o.view;
+    if (view.empty()) {
+      view = config->getDefaultView(display.c_str());
+      for (int i = 0; i < config->getNumViews(display.c_str()); ++i) {
+        if (std::string(config->getView(display.c_str(), i)) == "Filmic") view = "Filmic";
+      }
+    }
     OCIO::DisplayViewTransformRcPtr t = OCIO::DisplayViewTransform::Create();
     t->setSrc(OCIO::ROLE_SCENE_LINEAR);
     t->setDisplay(display.c_str());

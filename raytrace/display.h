@@ -1,5 +1,5 @@
-// The display transform for PNGs: an OpenColorIO view when a config is given, otherwise a
-// neutral built-in tone curve and the sRGB encoding.
+// The display transform for PNGs: an OpenColorIO view (Filmic by default) when a config is
+// given or installed, otherwise a neutral built-in tone curve and the sRGB encoding.
 #pragma once
 
 #include <cstdint>
@@ -12,13 +12,21 @@
 namespace ph::raytrace {
 
 struct DisplayOptions {
-  // An OpenColorIO config file; empty means $OCIO, and if that is unset too, the built-in
-  // curve. The input is the config's scene_linear role.
+  // An OpenColorIO config file; empty means $OCIO, then the config the set-up installs
+  // (InstalledOcioConfig), and when there is none either, the built-in curve. The input is
+  // the config's scene_linear role.
   std::string ocio_config;
   std::string display;  // empty: the config's default display
-  std::string view;     // empty: the display's default view (e.g. Filmic, ACES)
+  // Empty: the display's "Filmic" view when it has one, else its default view (e.g. ACES).
+  std::string view;
   float exposure_stops = 0;
+  // False: without ocio_config or $OCIO, the built-in curve even if a config is installed.
+  bool use_installed_config = true;
 };
+
+// Blender's Filmic config (Debian's blender-data, which scripts/setup.sh installs), or ""
+// when it is not installed.
+std::string InstalledOcioConfig();
 
 class DisplayTransform {
  public:

@@ -76,7 +76,7 @@ void ToEmbree(const RawRay& r, RTCRay* out) {
   out->dir_z = r.dir.z;
   out->tnear = r.tnear;
   out->tfar = r.tfar;
-  out->time = 0;
+  out->time = r.time;
   out->mask = 0xFFFFFFFFu;
   out->id = 0;
   out->flags = 0;
@@ -154,9 +154,45 @@ uint32_t EmbreeScene::AddTriangles(const std::vector<Vec3>& positions,
 void EmbreeScene::UpdateVertices(uint32_t geometry, const std::vector<Vec3>& positions) {
   PH_CHECK(geometry < geometries_.size());
   RTCGeometry g = Geometry(geometries_[geometry]);
+  if (rtcGetGeometryUserData(g) != nullptr) {
+    // It was motion-blurred: back to one step, in a fresh buffer.
+    UpdateVertices(geometry, std::vector<std::vector<Vec3>>{positions});
+    return;
+  }
   auto* v = static_cast<float*>(rtcGetGeometryBufferData(g, RTC_BUFFER_TYPE_VERTEX, 0));
   std::memcpy(v, positions.data(), positions.size() * sizeof(Vec3));
   rtcUpdateGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0);
+  rtcCommitGeometry(g);
+  device_.ThrowPendingError();
+}
+
+void EmbreeScene::UpdateVertices(uint32_t geometry, const std::vector<std::vector<Vec3>>& steps) {
+  PH_CHECK(geometry < geometries_.size());
+  PH_CHECK(!steps.empty() && steps.size() <= RTC_MAX_TIME_STEP_COUNT);
+  RTCGeometry g = Geometry(geometries_[geometry]);
+  const auto n = static_cast<unsigned>(steps.size());
+  rtcSetGeometryTimeStepCount(g, n);
+  for (unsigned t = 0; t < n; ++t) {
+    auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(
+        g, RTC_BUFFER_TYPE_VERTEX, t, RTC_FORMAT_FLOAT3, 3 * sizeof(float), steps[t].size()));
+    device_.ThrowPendingError();
+    std::memcpy(v, steps[t].data(), steps[t].size() * sizeof(Vec3));
+  }
+  // The user-data pointer marks a geometry with more than one step (it is never read).
+  rtcSetGeometryUserData(g, n > 1 ? g : nullptr);
+  rtcCommitGeometry(g);
+  device_.ThrowPendingError();
+}
+
+void EmbreeScene::SetInstanceTransform(uint32_t geometry, const std::vector<Transform>& steps) {
+  PH_CHECK(geometry < geometries_.size());
+  PH_CHECK(!steps.empty() && steps.size() <= RTC_MAX_TIME_STEP_COUNT);
+  RTCGeometry g = Geometry(geometries_[geometry]);
+  rtcSetGeometryTimeStepCount(g, static_cast<unsigned>(steps.size()));
+  for (size_t t = 0; t < steps.size(); ++t) {
+    rtcSetGeometryTransform(g, static_cast<unsigned>(t), RTC_FORMAT_FLOAT3X4_ROW_MAJOR,
+                            &steps[t].m[0][0]);
+  }
   rtcCommitGeometry(g);
   device_.ThrowPendingError();
 }
@@ -177,6 +213,7 @@ uint32_t EmbreeScene::AddInstance(const EmbreeScene& child, const Transform& X_t
 void EmbreeScene::SetInstanceTransform(uint32_t geometry, const Transform& X_this_child) {
   PH_CHECK(geometry < geometries_.size());
   RTCGeometry g = Geometry(geometries_[geometry]);
+  rtcSetGeometryTimeStepCount(g, 1);
   SetTransform(g, X_this_child);
   rtcCommitGeometry(g);
   device_.ThrowPendingError();

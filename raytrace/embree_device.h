@@ -43,11 +43,13 @@ class EmbreeDevice {
 };
 
 // A ray in world space: origin (m), direction (not necessarily unit), parametric range.
+// `time` in [0, 1] picks the moment within the shutter for motion-blurred geometry.
 struct RawRay {
   Vec3 org;
   Vec3 dir;
   float tnear = 0;
   float tfar = 1e30f;
+  float time = 0;
 };
 
 // The closest hit: distance along the ray (in units of |dir|), barycentrics (u, v) of vertex 1
@@ -81,6 +83,11 @@ class EmbreeScene {
   // Adds an instance of `child` placed by X_this_child. Returns its geometry id.
   uint32_t AddInstance(const EmbreeScene& child, const Transform& X_this_child);
   void SetInstanceTransform(uint32_t geometry, const Transform& X_this_child);
+  // Motion blur: vertices (or an instance's transform) at 2 to 129 evenly spaced times over
+  // the shutter, from time 0 to time 1 (Embree's multi-segment motion blur, interpolating
+  // linearly between steps). The one-step overloads above go back to static geometry.
+  void UpdateVertices(uint32_t geometry, const std::vector<std::vector<Vec3>>& steps);
+  void SetInstanceTransform(uint32_t geometry, const std::vector<Transform>& steps);
   // Marks the scene as changing every frame: Embree keeps a BVH per geometry so that moved
   // geometries are refitted or rebuilt alone.
   void SetDynamic();

@@ -72,6 +72,9 @@ Film::Film(int w, int h) : width(w), height(h) {
   depth.assign(n, 0);
   object_id.assign(n, -1);
   material_id.assign(n, -1);
+  variance.assign(n, Color(0));
+  sample_count.assign(n, 0);
+  coverage.assign(n, 0);
 }
 
 }  // namespace ph::raytrace

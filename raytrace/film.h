@@ -36,10 +36,20 @@ class Filter {
 // One value a pixel per buffer, rows from the top. Beauty and albedo are linear RGB, the
 // normal is the first hit's world-space shading normal, depth the view-axis distance (m,
 // 0 where nothing was hit), ids the first hit's object and material (-1 for none).
+// `variance` is the variance of each pixel's beauty estimate (the sample variance over the
+// pixel's samples divided by their count, per channel, (W/(m²·sr))²) and `sample_count` the
+// samples the pixel took (adaptive sampling varies it), `coverage` the fraction of them whose
+// camera ray hit a surface (1 inside an object, 0 on the background). `denoised` is empty until a
+// denoiser fills it (raytrace/denoiser.h); WriteExr then writes it as R, G, B and the raw beauty as
+// raw.R/G/B.
 struct Film {
   int width = 0, height = 0;
   std::vector<Color> beauty, albedo, normal;
   std::vector<float> depth, object_id, material_id;
+  std::vector<Color> variance;
+  std::vector<float> sample_count;
+  std::vector<float> coverage;
+  std::vector<Color> denoised;
 
   Film(int w, int h);
   size_t Index(int x, int y) const { return static_cast<size_t>(y) * width + x; }

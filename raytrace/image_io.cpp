@@ -38,13 +38,23 @@ void SetMatrix(OIIO::ImageSpec* spec, const char* name, const float m[16]) {
 }  // namespace
 
 void WriteExr(const std::string& path, const Film& film, const ExrMetadata& meta) {
-  const int nc = 12;
+  // With a denoised beauty, R, G, B is the denoised one and raw.R/G/B the path tracer's.
+  const bool denoised = film.denoised.size() == film.beauty.size();
+  const bool variance = film.variance.size() == film.beauty.size();
+  const int nc = 12 + (variance ? 3 : 0) + (denoised ? 3 : 0);
   OIIO::ImageSpec spec(film.width, film.height, nc, OIIO::TypeDesc::FLOAT);
   spec.channelnames = {"R",   "G",   "B",   "albedo.R", "albedo.G",  "albedo.B",
                        "N.X", "N.Y", "N.Z", "depth.Z",  "id.object", "id.material"};
+  auto& names = spec.channelnames;
+  if (variance) names.insert(names.end(), {"variance.R", "variance.G", "variance.B"});
+  if (denoised) names.insert(names.end(), {"raw.R", "raw.G", "raw.B"});
   spec.channelformats.assign(nc, OIIO::TypeDesc::FLOAT);
   for (int c = 0; c < 3; ++c)
     spec.channelformats[c] = OIIO::TypeDesc::HALF;
+  if (denoised) {
+    for (int c = nc - 3; c < nc; ++c)
+      spec.channelformats[c] = OIIO::TypeDesc::HALF;
+  }
   spec.attribute("compression", "zip");
   // Rec.709 primaries, D65 white: red, green, blue, white (x, y).
   const float chroma[8] = {0.64f, 0.33f, 0.30f, 0.60f, 0.15f, 0.06f, 0.3127f, 0.3290f};
@@ -71,15 +81,26 @@ void WriteExr(const std::string& path, const Film& film, const ExrMetadata& meta
   spec.attribute("pianohands:spp", meta.spp);
   spec.attribute("pianohands:seed", static_cast<int>(meta.seed));
   spec.attribute("pianohands:version", meta.version);
-  spec.attribute("pianohands:renderTimeSeconds", static_cast<float>(meta.render_seconds));
+  if (meta.reproducible) {
+    spec.attribute("DateTime", "");  // OpenImageIO writes the current time as capDate otherwise
+  } else {
+    spec.attribute("pianohands:renderTimeSeconds", static_cast<float>(meta.render_seconds));
+  }
+  if (meta.frame > 0) {
+    spec.attribute("pianohands:frame", meta.frame);
+    spec.attribute("pianohands:timeSeconds", OIIO::TypeDesc::DOUBLE, &meta.time_s);
+  }
+  for (const auto& [name, value] : meta.attributes)
+    spec.attribute("pianohands:" + name, value);
   spec.attribute("pianohands:nonFiniteSamples", static_cast<int>(meta.non_finite));
 
   std::vector<float> data(static_cast<size_t>(film.width) * film.height * nc);
   for (size_t i = 0; i < film.beauty.size(); ++i) {
     float* px = &data[i * nc];
     // Half overflows at 65504; clamp so no Inf reaches the file.
+    const Color& rgb = denoised ? film.denoised[i] : film.beauty[i];
     for (int c = 0; c < 3; ++c)
-      px[c] = std::min(film.beauty[i][c], 65000.0f);
+      px[c] = std::min(rgb[c], 65000.0f);
     for (int c = 0; c < 3; ++c)
       px[3 + c] = film.albedo[i][c];
     for (int c = 0; c < 3; ++c)
@@ -87,6 +108,15 @@ void WriteExr(const std::string& path, const Film& film, const ExrMetadata& meta
     px[9] = film.depth[i];
     px[10] = film.object_id[i];
     px[11] = film.material_id[i];
+    int k = 12;
+    if (variance) {
+      for (int c = 0; c < 3; ++c)
+        px[k++] = film.variance[i][c];
+    }
+    if (denoised) {
+      for (int c = 0; c < 3; ++c)
+        px[k++] = std::min(film.beauty[i][c], 65000.0f);
+    }
   }
   WriteThenRename(path, spec, OIIO::TypeDesc::FLOAT, data.data());
 }

@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "raytrace/camera.h"
@@ -19,11 +20,21 @@ struct ExrMetadata {
   double frames_per_second = 24;
   uint64_t non_finite = 0;
   const Camera* camera = nullptr;  // camera matrices are written when given
+  // A frame of a sequence: its number (from 1; 0 when not one) and the time it shows (s).
+  int frame = 0;
+  double time_s = 0;
+  // The render time and the capture date change from run to run; true leaves both out, so
+  // that a rerun of a frame gives the same bytes.
+  bool reproducible = false;
+  // More string attributes, each written as pianohands:<name> (a job's render settings).
+  std::vector<std::pair<std::string, std::string>> attributes;
 };
 
 // Writes beauty (half R, G, B) and the AOVs (float albedo.R/G/B, N.X/Y/Z, depth.Z,
-// id.object, id.material) into one EXR with standard chromaticities, FramesPerSecond,
-// worldToCamera/worldToNDC and our pianohands:* attributes. Throws ph::Error on failure.
+// id.object, id.material, and variance.R/G/B: the variance of the beauty estimate) into one
+// EXR with standard chromaticities, FramesPerSecond, worldToCamera/worldToNDC and our
+// pianohands:* attributes. When film.denoised is set, R, G, B hold it and raw.R/G/B (half)
+// the path tracer's raw beauty. Throws ph::Error on failure.
 void WriteExr(const std::string& path, const Film& film, const ExrMetadata& meta);
 
 // Writes linear RGB (rows from the top) as a small half-float EXR: golden images.

@@ -3,6 +3,8 @@
 
 #include <limits>
 
+#include "raytrace/subsurface.h"
+
 namespace ph::raytrace {
 namespace {
 
@@ -54,7 +56,7 @@ Color TracePath(const Scene& scene, Ray ray, Sampler& sampler, const PathOptions
   for (int segments = 1;; ++segments) {
     // Find the nearest surface or analytic light along the ray.
     ++local.extension;
-    const auto hit = scene.Intersect(ray);
+    auto hit = scene.Intersect(ray);
     const LightRayHit light_hit = NearestLight(scene, ray, hit ? hit->t : kFar);
 
     // Emitters seen by this segment, weighted against light sampling of the previous vertex.
@@ -83,34 +85,58 @@ Color TracePath(const Scene& scene, Ray ray, Sampler& sampler, const PathOptions
     if (segments >= options.max_depth) break;
 
     // The BSDF at the hit.
-    const Bsdf bsdf(material.MakeLobe(TextureContext{hit->p, hit->uv}), Frame::FromZ(hit->ns),
-                    hit->ng);
-    const Vec3 wo = -ray.d;
+    const TextureContext ctx{hit->p, hit->uv};
+    Lobe lobe = material.MakeLobe(ctx);
+    Vec3 wo = -ray.d;
     if (first && segments == 1) {
-      *first = FirstHit{true, hit->p, hit->ns, bsdf.Albedo(), hit->object, hit->material};
+      const Color albedo = material.HasSubsurface()
+                               ? material.SubsurfaceAlbedo(ctx)
+                               : Bsdf(lobe, Frame::FromZ(hit->ns), hit->ng).Albedo();
+      *first = FirstHit{true, hit->p, hit->ns, albedo, hit->object, hit->material};
     }
-
     // Next-event estimation: one light, chosen uniformly, MIS-weighted against the BSDF.
-    if (!bsdf.IsSpecular() && num_lights > 0) {
+    auto add_direct = [&](const Bsdf& b, const SurfaceHit& at, const Vec3& wo_at) {
+      if (b.IsSpecular() || num_lights == 0) return;
       const int li = std::min(static_cast<int>(sampler.Get1D() * num_lights), num_lights - 1);
       const Light& light = *lights[li];
-      const auto ls = light.Sample(hit->p, sampler.Get2D());
-      if (ls && !IsBlack(ls->L) && ls->pdf > 0) {
-        float bsdf_pdf;
-        const Color f = bsdf.EvalPdf(wo, ls->wi, &bsdf_pdf) * AbsDot(ls->wi, hit->ns);
-        if (!IsBlack(f)) {
-          // Stop short of area lights: mesh emitters are in the BVH themselves.
-          const float tmax = ls->distance >= kFar ? kFar : ls->distance * (1 - 1e-4f);
-          const Ray shadow{OffsetRayOrigin(hit->p, hit->ng, ls->wi), ls->wi, tmax};
-          ++local.shadow;
-          if (!ShadowBlocked(scene, shadow, li)) {
-            const float light_pdf = select_pdf * ls->pdf;
-            const float w = ls->delta ? 1 : PowerHeuristic(light_pdf, bsdf_pdf);
-            radiance += beta * f * ls->L * (w / light_pdf);
-          }
-        }
+      const auto ls = light.Sample(at.p, sampler.Get2D());
+      if (!ls || IsBlack(ls->L) || !(ls->pdf > 0)) return;
+      float bsdf_pdf;
+      const Color f = b.EvalPdf(wo_at, ls->wi, &bsdf_pdf) * AbsDot(ls->wi, at.ns);
+      if (IsBlack(f)) return;
+      // Stop short of area lights: mesh emitters are in the BVH themselves.
+      const float tmax = ls->distance >= kFar ? kFar : ls->distance * (1 - 1e-4f);
+      const Ray shadow{OffsetRayOrigin(at.p, at.ng, ls->wi), ls->wi, tmax, ray.time};
+      ++local.shadow;
+      if (ShadowBlocked(scene, shadow, li)) return;
+      const float light_pdf = select_pdf * ls->pdf;
+      const float w = ls->delta ? 1 : PowerHeuristic(light_pdf, bsdf_pdf);
+      radiance += beta * f * ls->L * (w / light_pdf);
+    };
+
+    // Subsurface scattering: the surface's highlight takes its light sample every time; then
+    // the path either reflects off the surface or enters the medium, which the light leaves
+    // elsewhere, to go on from a Lambertian exit (albedo 1) with a light sample of its own.
+    bool direct_done = false;
+    if (material.HasSubsurface() && Dot(ray.d, hit->ng) < 0) {
+      add_direct(Bsdf(lobe, Frame::FromZ(hit->ns), hit->ng), *hit, wo);
+      const float fresnel = FrDielectric(AbsDot(wo, hit->ns), material.params().ior);
+      // Any split is unbiased; the surface's share carries its indirect reflection only.
+      const float p_surface = 0.1f + 0.9f * fresnel;
+      if (sampler.Get1D() < p_surface) {
+        beta /= p_surface;
+        direct_done = true;
+      } else {
+        const auto exit = RandomWalk(scene, *hit, material.Medium(ctx), sampler, &local);
+        if (!exit) break;
+        beta *= exit->weight * ((1 - fresnel) / (1 - p_surface));
+        hit = exit->hit;
+        lobe = DiffuseLobe{Color(1)};
+        wo = hit->ns;
       }
     }
+    const Bsdf bsdf(lobe, Frame::FromZ(hit->ns), hit->ng);
+    if (!direct_done) add_direct(bsdf, *hit, wo);
 
     // Continue the path by sampling the BSDF.
     const float uc = sampler.Get1D();
@@ -121,7 +147,7 @@ Color TracePath(const Scene& scene, Ray ray, Sampler& sampler, const PathOptions
     prev_pdf = bs->pdf;
     prev_p = hit->p;
     if (bs->IsTransmission()) eta_scale *= bs->eta * bs->eta;
-    ray = Ray{OffsetRayOrigin(hit->p, hit->ng, bs->wi), bs->wi, kFar};
+    ray = Ray{OffsetRayOrigin(hit->p, hit->ng, bs->wi), bs->wi, kFar, ray.time};
 
     // Russian roulette on the throughput without the radiance scaling of refraction.
     const float rr = MaxComponent(beta * eta_scale);

@@ -1,6 +1,9 @@
 // Material validation, per-hit lobes and the presets for piano and studio surfaces.
 #include "raytrace/material.h"
 
+#include <algorithm>
+#include <cmath>
+
 #include "core/error.h"
 
 namespace ph::raytrace {
@@ -32,6 +35,19 @@ Material::Material(const MaterialParams& params) : params_(params) {
        !IsFinite(p.conductor_eta) || !IsFinite(p.conductor_k))) {
     Bad(p, "conductor eta must be positive and k non-negative");
   }
+  if (p.kind == MaterialKind::kSkin) {
+    const SubsurfaceParams& ss = p.subsurface;
+    if (!(ss.g > -1 && ss.g < 1)) Bad(p, "subsurface anisotropy must lie in (-1, 1)");
+    if (ss.mode == SubsurfaceParams::Mode::kMeasured &&
+        !(IsFinite(ss.sigma_a) && IsFinite(ss.sigma_s) && MinComponent(ss.sigma_a) >= 0 &&
+          MinComponent(ss.sigma_s) >= 0 && MinComponent(ss.sigma_a + ss.sigma_s) > 0)) {
+      Bad(p, "subsurface coefficients must be finite, non-negative, with positive extinction");
+    }
+    if (ss.mode == SubsurfaceParams::Mode::kArtist &&
+        !(IsFinite(ss.radius_m) && MinComponent(ss.radius_m) > 0)) {
+      Bad(p, "subsurface radii must be positive (m)");
+    }
+  }
   constant_base_ = !params_.base;
   if (!params_.base) params_.base = MakeConstantTexture(p.base_color);
   alpha_ = p.roughness * p.roughness;
@@ -53,8 +69,12 @@ Lobe Material::MakeLobe(const TextureContext& ctx) const {
     case MaterialKind::kThinDielectric: {
       return ThinDielectricLobe{params_.ior};
     }
-    case MaterialKind::kCoated:
-    case MaterialKind::kSkin: {
+    case MaterialKind::kSkin:
+      // The oily surface layer: GGX reflection with the dielectric Fresnel (k = 0); what it
+      // transmits enters the medium (raytrace/subsurface.h).
+      if (HasSubsurface()) return ConductorLobe{distrib, Color(params_.ior), Color(0)};
+      [[fallthrough]];
+    case MaterialKind::kCoated: {
       // Textures may exceed [0, 1] (HDR files); keep the base physically plausible.
       const Color base = Min(Max(Base(ctx), Color(0)), Color(1));
       return CoatedLobe{distrib, params_.ior, base, fbar_internal_};
@@ -120,7 +140,51 @@ MaterialParams Skin(const Color& c) {
   p.base_color = c;
   p.roughness = 0.55f;
   p.ior = 1.4f;
+  p.subsurface.mode = SubsurfaceParams::Mode::kArtist;
   return p;
+}
+
+MaterialParams MeasuredSkin() {
+  MaterialParams p = Skin(Color(0.63f, 0.38f, 0.24f));
+  p.name = "measured skin";
+  p.subsurface.mode = SubsurfaceParams::Mode::kMeasured;
+  return p;
+}
+
+Color SingleScatteringAlbedo(const Color& a, float g) {
+  Color alpha;
+  for (int c = 0; c < 3; ++c) {
+    const float x = std::clamp(a[c], 0.0f, 0.999f);
+    const float s = 4.09712f + 4.20863f * x - std::sqrt(9.59217f + 41.6808f * x + 17.7126f * x * x);
+    alpha[c] = std::min((1 - s * s) / (1 - g * s * s), 0.999999f);
+  }
+  return alpha;
+}
+
+Color MultipleScatteringAlbedo(const Color& alpha, float g) {
+  Color a;
+  for (int c = 0; c < 3; ++c) {
+    // The inverse of the mapping above: s = √((1 − α) / (1 − g α)).
+    const float al = std::clamp(alpha[c], 0.0f, 1.0f);
+    const float s = std::sqrt((1 - al) / (1 - g * al));
+    a[c] = (1 - s) * (1 - 0.139f * s) / (1 + 1.17f * s);
+  }
+  return a;
+}
+
+SubsurfaceMedium Material::Medium(const TextureContext& ctx) const {
+  const SubsurfaceParams& ss = params_.subsurface;
+  if (ss.mode == SubsurfaceParams::Mode::kArtist) {
+    const Color sigma_t = Color(1) / ss.radius_m;
+    return {SingleScatteringAlbedo(Base(ctx), ss.g) * sigma_t, sigma_t, ss.g};
+  }
+  return {ss.sigma_s, ss.sigma_s + ss.sigma_a, ss.g};
+}
+
+Color Material::SubsurfaceAlbedo(const TextureContext& ctx) const {
+  const SubsurfaceParams& ss = params_.subsurface;
+  if (ss.mode == SubsurfaceParams::Mode::kArtist) return Min(Max(Base(ctx), Color(0)), Color(1));
+  return MultipleScatteringAlbedo(ss.sigma_s / (ss.sigma_s + ss.sigma_a), ss.g);
 }
 
 Color EtaFromF0(const Color& f0) {

@@ -15,7 +15,32 @@ enum class MaterialKind {
   kDielectric,      // GGX glass/water interface of IOR `ior`
   kThinDielectric,  // a thin sheet of IOR `ior` (windows, film)
   kCoated,          // GGX clear coat of IOR `ior` over a diffuse `base` (lacquer, plastic)
-  kSkin,            // slot for skin: a coated base for now; subsurface comes later
+  kSkin,            // skin: a GGX dielectric surface over a subsurface-scattering medium
+};
+
+// The medium under a kSkin surface, per channel: scattering and extinction coefficients
+// (1/m) and the Henyey–Greenstein anisotropy.
+struct SubsurfaceMedium {
+  Color sigma_s, sigma_t;
+  float g = 0;
+};
+
+// Subsurface scattering of kSkin: a random walk (raytrace/subsurface.h) through a homogeneous
+// medium under the dielectric surface of `ior` and `roughness`. Scene units are metres.
+struct SubsurfaceParams {
+  enum class Mode {
+    kMeasured,  // sigma_a and sigma_s as given: Jensen et al. 2001 "Skin1" by default
+    kArtist,    // the colour (base texture or base_color) and radius_m, as in Cycles
+    kNone,      // no subsurface: the coated diffuse base of the other materials
+  };
+  Mode mode = Mode::kMeasured;
+  // Measured: absorption and scattering (σs = σ′s/(1 − g); Skin1's σ′s at g = 0), 1/m.
+  Color sigma_a{32, 170, 480};
+  Color sigma_s{740, 880, 1010};
+  // Artist: the mean free path 1/σt per channel (m); the colour is the multiple-scattering
+  // albedo, inverted to the single-scattering one by van de Hulst's mapping. Skin1's radii.
+  Color radius_m{1.30e-3f, 0.95e-3f, 0.67e-3f};
+  float g = 0;  // in (−1, 1)
 };
 
 // What a material is made from. Roughness is the perceptual one in [0, 1]; GGX alpha is its
@@ -30,6 +55,7 @@ struct MaterialParams {
   Color conductor_eta{0.143f, 0.374f, 1.442f};  // gold (pbrt-v4's metal-Au-eta/k at R, G, B)
   Color conductor_k{3.983f, 2.385f, 1.603f};
   Color emission{0, 0, 0};
+  SubsurfaceParams subsurface;  // kSkin only
 };
 
 class Material {
@@ -41,6 +67,15 @@ class Material {
   const Color& emission() const { return params_.emission; }
   bool IsEmissive() const { return !IsBlack(params_.emission); }
   const MaterialParams& params() const { return params_; }
+  // True for kSkin with a subsurface mode: MakeLobe then gives the surface's specular
+  // reflection only, and the light it transmits takes a random walk through Medium().
+  bool HasSubsurface() const {
+    return params_.kind == MaterialKind::kSkin &&
+           params_.subsurface.mode != SubsurfaceParams::Mode::kNone;
+  }
+  SubsurfaceMedium Medium(const TextureContext& ctx) const;
+  // The medium's diffuse reflectance (the multiple-scattering albedo), for the albedo AOV.
+  Color SubsurfaceAlbedo(const TextureContext& ctx) const;
 
  private:
   // The base colour of the lobe: the texture's value, or base_color when there is no texture
@@ -61,7 +96,16 @@ MaterialParams IvoryKey();                // white key: smooth coat over a warm,
 MaterialParams EbonyKey();                // black key: satin coat over dark grained wood
 MaterialParams Wood(const Vec3& center);  // varnished wood grain
 MaterialParams GlossyPlastic(const Color& c);
+// Skin of colour c (artist mode, Skin1's radii): c = (0.63, 0.38, 0.24) is about Skin1.
 MaterialParams Skin(const Color& c);
+// Jensen et al. 2001 "Skin1", measured coefficients.
+MaterialParams MeasuredSkin();
+
+// Van de Hulst's mapping between the multiple-scattering albedo A of a semi-infinite medium
+// and its single-scattering albedo α (d'Eon, "A Hitchhiker's Guide to Multiple Scattering",
+// eq. 53.7, as Cycles uses it), per channel, for anisotropy g.
+Color SingleScatteringAlbedo(const Color& multiple, float g);
+Color MultipleScatteringAlbedo(const Color& single, float g);
 
 // Metal IOR from a normal-incidence reflectance F0 (k = 0 dielectric-style approximation).
 Color EtaFromF0(const Color& f0);

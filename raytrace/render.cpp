@@ -1,8 +1,10 @@
 // The tile scheduler and the per-pixel sample loop.
 #include "raytrace/render.h"
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <thread>
 
 #include "core/error.h"
@@ -17,44 +19,101 @@ struct alignas(64) TileWork {
   uint64_t non_finite = 0;
 };
 
-void RenderPixel(const Scene& scene, const Camera& camera, const Filter& filter,
-                 const RenderOptions& o, int x, int y, Film* film, TileWork* work) {
-  Sampler sampler(o.seed, o.frame);
-  Color sum(0), albedo(0), normal(0);
+// A pixel's running sums over the samples taken so far.
+struct PixelSums {
+  Color sum{0}, sum_sq{0}, albedo{0}, normal{0};
   double depth = 0;
-  int hits = 0;
+  int hits = 0, samples = 0;
   int object = -1, material = -1;
-  for (int i = 0; i < o.spp; ++i) {
+};
+
+// Adds samples [begin, end) of pixel (x, y) to *p: sample i is the same in any pass.
+void SamplePixel(const Scene& scene, const Camera& camera, const Filter& filter,
+                 const RenderOptions& o, int x, int y, int begin, int end, PixelSums* p,
+                 TileWork* work) {
+  Sampler sampler(o.seed, o.frame);
+  for (int i = begin; i < end; ++i) {
     sampler.StartPixelSample(x, y, static_cast<uint32_t>(i));
     const Vec2 offset = filter.Sample(sampler.Get2D());
     const Vec2 lens = sampler.Get2D();
-    const Ray ray = camera.GenerateRay({x + 0.5f + offset.x, y + 0.5f + offset.y}, lens);
+    Ray ray = camera.GenerateRay({x + 0.5f + offset.x, y + 0.5f + offset.y}, lens);
+    // Without motion blur the frame's time is the middle of a centred shutter, else its start.
+    ray.time = o.shutter.enabled ? sampler.Get1D() : (o.shutter.centred ? 0.5f : 0.0f);
     FirstHit first;
     const Color l = TracePath(scene, ray, sampler, o.path, &first, &work->rays);
     if (IsFinite(l)) {
-      sum += Max(l, Color(0));
+      const Color v = Max(l, Color(0));
+      p->sum += v;
+      p->sum_sq += v * v;
     } else {
       ++work->non_finite;
     }
     if (first.hit) {
-      albedo += first.albedo;
-      normal += first.normal;
-      depth += camera.ViewDepth(first.p);
-      ++hits;
-      if (object < 0) {
-        object = first.object;
-        material = first.material;
+      p->albedo += first.albedo;
+      p->normal += first.normal;
+      p->depth += camera.ViewDepth(first.p);
+      ++p->hits;
+      if (p->object < 0) {
+        p->object = first.object;
+        p->material = first.material;
       }
     }
   }
-  const size_t idx = film->Index(x, y);
-  const float inv = 1.0f / o.spp;
-  film->beauty[idx] = sum * inv;
-  film->albedo[idx] = albedo * inv;
-  film->normal[idx] = LengthSquared(normal) > 0 ? Normalize(normal) : Vec3(0);
-  film->depth[idx] = hits > 0 ? static_cast<float>(depth / hits) : 0.0f;
-  film->object_id[idx] = static_cast<float>(object);
-  film->material_id[idx] = static_cast<float>(material);
+  p->samples = std::max(p->samples, end);
+}
+
+// Writes the pixel's means (and the variance of the beauty's mean) into the film.
+void Resolve(const PixelSums& p, size_t idx, Film* film) {
+  const float n = static_cast<float>(p.samples);
+  const float inv = 1.0f / n;
+  film->beauty[idx] = p.sum * inv;
+  film->albedo[idx] = p.albedo * inv;
+  film->normal[idx] = LengthSquared(p.normal) > 0 ? Normalize(p.normal) : Vec3(0);
+  film->depth[idx] = p.hits > 0 ? static_cast<float>(p.depth / p.hits) : 0.0f;
+  film->object_id[idx] = static_cast<float>(p.object);
+  film->material_id[idx] = static_cast<float>(p.material);
+  // Unbiased sample variance over n, then of the mean: s² / n.
+  film->variance[idx] =
+      p.samples > 1 ? Max(p.sum_sq - p.sum * p.sum * inv, Color(0)) * (inv / (n - 1)) : Color(0);
+  film->sample_count[idx] = n;
+  film->coverage[idx] = static_cast<float>(p.hits) * inv;
+}
+
+// The relative error of each pixel's luminance, σ_mean / (L + floor).
+std::vector<float> RelativeErrors(const Film& film, float dark_floor) {
+  std::vector<float> e(film.beauty.size());
+  const Color w(0.2126f, 0.7152f, 0.0722f);  // Rec.709 luminance weights, channels independent
+  for (size_t i = 0; i < e.size(); ++i) {
+    const float var = Dot(w * w, film.variance[i]);
+    e[i] = std::sqrt(var) / (Luminance(film.beauty[i]) + dark_floor);
+  }
+  return e;
+}
+
+// Samples each pixel takes in the next pass (0 when it is done): a pixel continues while the
+// largest error of its 3×3 neighbourhood is above the target, so that a pixel whose few
+// samples happened to agree does not stop beside a noisy one.
+int PlanPass(const Film& film, const std::vector<PixelSums>& sums, const RenderOptions& o,
+             std::vector<int>* count) {
+  const std::vector<float> e = RelativeErrors(film, o.adaptive.dark_floor);
+  int active = 0;
+  for (int y = 0; y < film.height; ++y) {
+    for (int x = 0; x < film.width; ++x) {
+      const size_t idx = film.Index(x, y);
+      const int n = sums[idx].samples;
+      float worst = 0;
+      for (int dy = -1; dy <= 1; ++dy) {
+        for (int dx = -1; dx <= 1; ++dx) {
+          const int qx = std::clamp(x + dx, 0, film.width - 1);
+          const int qy = std::clamp(y + dy, 0, film.height - 1);
+          worst = std::max(worst, e[film.Index(qx, qy)]);
+        }
+      }
+      (*count)[idx] = worst > o.adaptive.target_relative_error ? std::min(n, o.spp - n) : 0;
+      active += (*count)[idx] > 0;
+    }
+  }
+  return active;
 }
 
 }  // namespace
@@ -64,6 +123,15 @@ Film Render(const Scene& scene, const Camera& camera, const RenderOptions& o, Re
   if (o.spp < 1) throw Error("render: at least one sample per pixel");
   if (o.path.max_depth < 1) throw Error("render: the maximum depth must be at least 1");
   if (o.tile_px < 1 || o.threads < 0) throw Error("render: bad tile size or thread count");
+  if (!(o.shutter.angle_deg > 0 && o.shutter.angle_deg <= 360)) {
+    throw Error("render: the shutter angle must lie in (0, 360] degrees");
+  }
+  if (o.adaptive.enabled && !(o.adaptive.min_spp >= 1 && o.adaptive.target_relative_error > 0 &&
+                              o.adaptive.dark_floor >= 0)) {
+    throw Error(
+        "render: adaptive sampling needs min_spp >= 1, a positive error target and a "
+        "non-negative dark floor");
+  }
   const Filter filter(o.filter);
   const auto start = std::chrono::steady_clock::now();
 
@@ -74,28 +142,46 @@ Film Render(const Scene& scene, const Camera& camera, const RenderOptions& o, Re
   int threads = o.threads > 0 ? o.threads : static_cast<int>(std::thread::hardware_concurrency());
   threads = std::max(1, std::min(threads, num_tiles));
 
-  // Each pixel is written by exactly one thread and depends on nothing but its own seed.
-  std::atomic<int> next{0};
+  // Pixel sums persist across passes only when there is more than one pass.
+  const bool adaptive = o.adaptive.enabled && o.adaptive.min_spp < o.spp;
+  std::vector<PixelSums> sums(adaptive ? film.beauty.size() : 0);
+  // Samples each pixel takes in the current pass.
+  std::vector<int> count(film.beauty.size(), adaptive ? o.adaptive.min_spp : o.spp);
+
+  // Each pixel is written by exactly one thread per pass and depends on nothing but its own
+  // seed (and, between passes, on the previous pass's film).
   std::vector<TileWork> work(threads);
-  auto worker = [&](int t) {
-    // Tallied on this thread's stack and published once, at the end.
-    TileWork local;
-    for (int tile = next++; tile < num_tiles; tile = next++) {
-      const int x0 = (tile % tiles_x) * o.tile_px, y0 = (tile / tiles_x) * o.tile_px;
-      for (int y = y0; y < std::min(y0 + o.tile_px, o.height); ++y) {
-        for (int x = x0; x < std::min(x0 + o.tile_px, o.width); ++x) {
-          RenderPixel(scene, camera, filter, o, x, y, &film, &local);
+  int passes = 0;
+  for (int active = static_cast<int>(count.size()); active > 0;
+       active = adaptive ? PlanPass(film, sums, o, &count) : 0) {
+    ++passes;
+    std::atomic<int> next{0};
+    auto worker = [&](int t) {
+      // Tallied on this thread's stack and published once, at the end.
+      TileWork local = work[t];
+      for (int tile = next++; tile < num_tiles; tile = next++) {
+        const int x0 = (tile % tiles_x) * o.tile_px, y0 = (tile / tiles_x) * o.tile_px;
+        for (int y = y0; y < std::min(y0 + o.tile_px, o.height); ++y) {
+          for (int x = x0; x < std::min(x0 + o.tile_px, o.width); ++x) {
+            const size_t idx = film.Index(x, y);
+            if (count[idx] == 0) continue;
+            PixelSums one;
+            PixelSums& p = adaptive ? sums[idx] : one;
+            SamplePixel(scene, camera, filter, o, x, y, p.samples, p.samples + count[idx], &p,
+                        &local);
+            Resolve(p, idx, &film);
+          }
         }
       }
-    }
-    work[t] = local;
-  };
-  std::vector<std::thread> pool;
-  for (int t = 1; t < threads; ++t)
-    pool.emplace_back(worker, t);
-  worker(0);
-  for (auto& th : pool)
-    th.join();
+      work[t] = local;
+    };
+    std::vector<std::thread> pool;
+    for (int t = 1; t < threads; ++t)
+      pool.emplace_back(worker, t);
+    worker(0);
+    for (auto& th : pool)
+      th.join();
+  }
 
   if (stats) {
     *stats = RenderStats{};
@@ -104,7 +190,10 @@ Film Render(const Scene& scene, const Camera& camera, const RenderOptions& o, Re
       stats->rays.shadow += w.rays.shadow;
       stats->non_finite += w.non_finite;
     }
-    stats->camera_rays = static_cast<uint64_t>(o.width) * o.height * o.spp;
+    for (const float n : film.sample_count)
+      stats->camera_rays += static_cast<uint64_t>(n);
+    stats->mean_spp = static_cast<double>(stats->camera_rays) / film.sample_count.size();
+    stats->passes = passes;
     stats->threads = threads;
     stats->seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -9,15 +9,45 @@
 
 namespace ph::raytrace {
 
+// Adaptive sampling: every pixel takes min_spp samples, then passes double the samples of
+// the pixels whose estimated relative error (the standard error of the mean luminance over
+// luminance + dark_floor, the largest in the pixel's 3×3 neighbourhood) is above the target,
+// up to RenderOptions::spp. Passes end at barriers and each pixel's samples keep their
+// indices, so the result is the same at any thread count.
+struct AdaptiveOptions {
+  bool enabled = false;
+  int min_spp = 16;                     // samples every pixel takes (a power of two)
+  float target_relative_error = 0.02f;  // stop when σ_mean / (L + dark_floor) is below this
+  float dark_floor = 0.02f;             // W/(m²·sr): below it, errors count as absolute
+};
+
+// The shutter. Motion-blurred geometry (Scene::UpdateMesh and SetInstanceTransform with time
+// steps) gives its steps evenly over [open, close]; each camera sample takes a time in it.
+struct ShutterOptions {
+  bool enabled = false;   // false: every ray at the frame's time (no motion blur)
+  float angle_deg = 180;  // the open fraction of the frame interval, × 360°
+  bool centred = true;    // centred on the frame's time; false: opening at it
+  // The open interval (s) of the frame shown at frame_time_s at `fps` frames per second.
+  double Open(double frame_time_s, double fps) const {
+    return frame_time_s - (centred ? 0.5 : 0.0) * angle_deg / 360 / fps;
+  }
+  double Close(double frame_time_s, double fps) const {
+    return Open(frame_time_s, fps) + angle_deg / 360 / fps;
+  }
+};
+
 struct RenderOptions {
   int width = 256, height = 256;  // pixels
-  int spp = 16;                   // samples per pixel (powers of two stratify best)
+  // Samples per pixel (powers of two stratify best); the maximum when adaptive is enabled.
+  int spp = 16;
   uint32_t seed = 0;
   uint32_t frame = 0;  // frame number: a different pattern per frame of a sequence
   int threads = 0;     // 0: all cores
   int tile_px = 16;
   PathOptions path;
   FilterParams filter;
+  AdaptiveOptions adaptive;
+  ShutterOptions shutter;
 };
 
 struct RenderStats {
@@ -26,6 +56,8 @@ struct RenderStats {
   uint64_t non_finite = 0;  // samples that came out NaN or Inf and were dropped
   double seconds = 0;
   int threads = 0;
+  int passes = 0;       // sampling passes (1 without adaptive sampling)
+  double mean_spp = 0;  // camera samples per pixel, averaged over the film
   uint64_t TotalRays() const { return rays.extension + rays.shadow; }
 };
 

@@ -1,6 +1,7 @@
 // Scene assembly, Embree BVH building and refitting, and turning hits into surface data.
 #include "raytrace/scene.h"
 
+#include <algorithm>
 #include <bit>
 #include <cstring>
 
@@ -21,6 +22,21 @@ Vec3 OffsetRayOrigin(const Vec3& p, const Vec3& ng_in, const Vec3& dir) {
   }
   return out;
 }
+
+namespace {
+
+// Time step k and the fraction f of the way to step k + 1 at `time` in [0, 1] for n steps.
+struct StepLerp {
+  size_t k;
+  float f;
+};
+StepLerp StepAt(float time, size_t n) {
+  const float s = std::clamp(time, 0.0f, 1.0f) * static_cast<float>(n - 1);
+  const size_t k = std::min(static_cast<size_t>(s), n - 2);
+  return {k, s - static_cast<float>(k)};
+}
+
+}  // namespace
 
 Scene::Scene(const DeviceOptions& device)
     : device_(std::make_unique<EmbreeDevice>(device)),
@@ -100,6 +116,7 @@ void Scene::SetInstanceTransform(int instance, const Transform& X_WM) {
   InstanceEntry& e = instances_[instance];
   e.X_WM = X_WM;
   e.X_MW = X_WM.Inverse();
+  e.X_WM_steps.clear();
   top_->SetInstanceTransform(e.geometry, X_WM);
 }
 
@@ -113,11 +130,54 @@ void Scene::UpdateMesh(int mesh, std::vector<Vec3> positions, std::vector<Vec3> 
   }
   e.mesh.positions = std::move(positions);
   if (!normals.empty()) e.mesh.normals = std::move(normals);
+  e.steps.clear();
+  e.normal_steps.clear();
   EmbreeScene& holder = e.prototype ? *e.own : *top_;
   holder.UpdateVertices(e.geometry, e.mesh.positions);
   if (e.prototype) e.own->Commit();
   // The vectors moved: point the hit table at the new ones.
   if (committed_) BuildHitTargets();
+}
+
+void Scene::UpdateMesh(int mesh, std::vector<std::vector<Vec3>> steps,
+                       std::vector<std::vector<Vec3>> normal_steps) {
+  PH_CHECK(mesh >= 0 && mesh < static_cast<int>(meshes_.size()));
+  MeshEntry& e = meshes_[mesh];
+  if (!e.mesh.deformable) throw Error("mesh " + std::to_string(mesh) + " is not deformable");
+  if (steps.size() < 2 || steps.size() > 129 ||
+      (!normal_steps.empty() && normal_steps.size() != steps.size())) {
+    throw Error("mesh update: 2 to 129 time steps, and normals for all or none of them");
+  }
+  for (size_t t = 0; t < steps.size(); ++t) {
+    if (steps[t].size() != e.mesh.positions.size() ||
+        (!normal_steps.empty() && normal_steps[t].size() != e.mesh.positions.size())) {
+      throw Error("mesh update: the vertex count must stay the same");
+    }
+    for (const Vec3& p : steps[t]) {
+      if (!IsFinite(p)) throw Error("mesh update: non-finite vertex position");
+    }
+  }
+  EmbreeScene& holder = e.prototype ? *e.own : *top_;
+  holder.UpdateVertices(e.geometry, steps);
+  if (e.prototype) e.own->Commit();
+  // The middle step stands for the mesh where one position is needed (bounds, counts).
+  e.mesh.positions = steps[steps.size() / 2];
+  if (!normal_steps.empty()) e.mesh.normals = normal_steps[steps.size() / 2];
+  e.steps = std::move(steps);
+  e.normal_steps = std::move(normal_steps);
+  if (committed_) BuildHitTargets();
+}
+
+void Scene::SetInstanceTransform(int instance, const std::vector<Transform>& X_WM_steps) {
+  PH_CHECK(instance >= 0 && instance < static_cast<int>(instances_.size()));
+  if (X_WM_steps.size() < 2 || X_WM_steps.size() > 129) {
+    throw Error("instance motion: 2 to 129 time steps");
+  }
+  InstanceEntry& e = instances_[instance];
+  e.X_WM = X_WM_steps[X_WM_steps.size() / 2];
+  e.X_MW = e.X_WM.Inverse();
+  e.X_WM_steps = X_WM_steps;
+  top_->SetInstanceTransform(e.geometry, X_WM_steps);
 }
 
 void Scene::AddLight(std::unique_ptr<Light> light) {
@@ -157,6 +217,7 @@ void Scene::BuildHitTargets() {
         HitTarget{m.positions.data(), m.normals.empty() ? nullptr : m.normals.data(),
                   m.uvs.empty() ? nullptr : m.uvs.data(), m.indices.data(), inst ? top.index : -1,
                   inst ? inst->material : m.material, inst ? -1 : mesh_light_[mesh_id]});
+    if (!meshes_[mesh_id].steps.empty()) hit_targets_.back().motion = &meshes_[mesh_id];
   }
 }
 
@@ -180,7 +241,7 @@ size_t Scene::TriangleCount() const {
 std::optional<SurfaceHit> Scene::Intersect(const Ray& ray) const {
   PH_CHECK(committed_);
   RawHit raw;
-  if (!top_->Intersect(RawRay{ray.o, ray.d, 0, ray.tmax}, &raw)) return std::nullopt;
+  if (!top_->Intersect(RawRay{ray.o, ray.d, 0, ray.tmax, ray.time}, &raw)) return std::nullopt;
   const bool through_instance = raw.instance != RawHit::kNoInstance;
   const HitTarget& m = hit_targets_[through_instance ? raw.instance : raw.geometry];
   const InstanceEntry* inst = m.instance >= 0 ? &instances_[m.instance] : nullptr;
@@ -193,12 +254,46 @@ std::optional<SurfaceHit> Scene::Intersect(const Ray& ray) const {
   h.object = static_cast<int>(through_instance ? raw.instance : raw.geometry);
   h.material = m.material;
   h.light = m.light;
+  h.time = ray.time;
   // Position from barycentrics in the mesh frame: more precise than o + t d.
-  Vec3 p = b0 * m.positions[i0] + b1 * m.positions[i1] + b2 * m.positions[i2];
-  Vec3 ng = Cross(m.positions[i1] - m.positions[i0], m.positions[i2] - m.positions[i0]);
-  Vec3 ns = ng;
-  if (m.normals) ns = b0 * m.normals[i0] + b1 * m.normals[i1] + b2 * m.normals[i2];
-  if (inst) {
+  Vec3 p, ng, ns;
+  if (!m.motion) {
+    p = b0 * m.positions[i0] + b1 * m.positions[i1] + b2 * m.positions[i2];
+    ng = Cross(m.positions[i1] - m.positions[i0], m.positions[i2] - m.positions[i0]);
+    ns = ng;
+    if (m.normals) ns = b0 * m.normals[i0] + b1 * m.normals[i1] + b2 * m.normals[i2];
+  } else {
+    // The triangle as it is at the ray's time, interpolated as Embree does.
+    const StepLerp s = StepAt(ray.time, m.motion->steps.size());
+    auto at = [&](const std::vector<std::vector<Vec3>>& v, uint32_t i) {
+      return (1 - s.f) * v[s.k][i] + s.f * v[s.k + 1][i];
+    };
+    const Vec3 v0 = at(m.motion->steps, i0), v1 = at(m.motion->steps, i1),
+               v2 = at(m.motion->steps, i2);
+    p = b0 * v0 + b1 * v1 + b2 * v2;
+    ng = Cross(v1 - v0, v2 - v0);
+    ns = ng;
+    if (!m.motion->normal_steps.empty()) {
+      const auto& n = m.motion->normal_steps;
+      ns = b0 * at(n, i0) + b1 * at(n, i1) + b2 * at(n, i2);
+    } else if (m.normals) {
+      ns = b0 * m.normals[i0] + b1 * m.normals[i1] + b2 * m.normals[i2];
+    }
+  }
+  if (inst && !inst->X_WM_steps.empty()) {
+    const StepLerp s = StepAt(ray.time, inst->X_WM_steps.size());
+    Transform X_WM;
+    for (int r = 0; r < 3; ++r) {
+      for (int c = 0; c < 4; ++c) {
+        X_WM.m[r][c] =
+            (1 - s.f) * inst->X_WM_steps[s.k].m[r][c] + s.f * inst->X_WM_steps[s.k + 1].m[r][c];
+      }
+    }
+    const Transform X_MW = X_WM.Inverse();
+    p = X_WM.Point(p);
+    ng = X_MW.TransposedVector(ng);
+    ns = X_MW.TransposedVector(ns);
+  } else if (inst) {
     p = inst->X_WM.Point(p);
     ng = inst->X_MW.TransposedVector(ng);
     ns = inst->X_MW.TransposedVector(ns);
@@ -219,7 +314,7 @@ std::optional<SurfaceHit> Scene::Intersect(const Ray& ray) const {
 }
 
 bool Scene::Occluded(const Ray& ray) const {
-  return top_->Occluded(RawRay{ray.o, ray.d, 0, ray.tmax});
+  return top_->Occluded(RawRay{ray.o, ray.d, 0, ray.tmax, ray.time});
 }
 
 }  // namespace ph::raytrace

@@ -25,11 +25,13 @@ struct TriangleMesh {
   bool deformable = false;
 };
 
-// A ray in W: origin (m), unit direction, and the largest distance to look at (m).
+// A ray in W: origin (m), unit direction, the largest distance to look at (m), and the
+// moment within the shutter in [0, 1] (motion-blurred geometry is seen as it is then).
 struct Ray {
   Vec3 o;
   Vec3 d;
   float tmax = 1e30f;
+  float time = 0;
 };
 
 // What a ray hit: the point p (m, in W), unit geometric normal ng and shading normal ns
@@ -44,6 +46,7 @@ struct SurfaceHit {
   int material = 0;
   int object = 0;
   int light = -1;
+  float time = 0;  // the ray's time, for the rays that continue from here
 };
 
 // Moves p off its surface along ng (Wächter & Binder, "A Fast and Robust Method for Avoiding
@@ -65,6 +68,12 @@ class Scene {
   void SetInstanceTransform(int instance, const Transform& X_WM);
   // New vertices (and normals, or empty) for a deformable mesh; takes effect at Commit.
   void UpdateMesh(int mesh, std::vector<Vec3> positions, std::vector<Vec3> normals = {});
+  // Motion blur: a deformable mesh's vertices (and normals, or empty) at 2 to 129 evenly
+  // spaced times from shutter open (ray time 0) to close (time 1), interpolated linearly.
+  void UpdateMesh(int mesh, std::vector<std::vector<Vec3>> positions_per_step,
+                  std::vector<std::vector<Vec3>> normals_per_step);
+  // Motion blur of an instance: X_WM at evenly spaced times over the shutter (2 to 129).
+  void SetInstanceTransform(int instance, const std::vector<Transform>& X_WM_per_step);
   // Lights; the environment and distant lights are lights too.
   void AddLight(std::unique_ptr<Light> light);
 
@@ -88,12 +97,15 @@ class Scene {
     bool prototype = false;
     std::unique_ptr<EmbreeScene> own;  // prototypes' BVH
     uint32_t geometry = 0;             // id within the scene holding it
+    // Motion blur: vertices (and normals, or none) per time step; empty when static.
+    std::vector<std::vector<Vec3>> steps, normal_steps;
   };
   struct InstanceEntry {
     int mesh;
     int material;
     Transform X_WM, X_MW;
     uint32_t geometry = 0;
+    std::vector<Transform> X_WM_steps;  // motion blur; empty when static
   };
   struct TopGeometry {
     bool instance;
@@ -109,6 +121,7 @@ class Scene {
     int instance;  // index into instances_, -1 for meshes placed directly in W
     int material;
     int light;
+    const MeshEntry* motion = nullptr;  // set when the mesh has time steps
   };
   void Validate(const TriangleMesh& mesh) const;
   void BuildMeshLights();

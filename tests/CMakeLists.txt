@@ -18,10 +18,15 @@ function(ph_add_test name)
                        PROPERTIES LABELS "${ARG_LABELS}")
 endfunction()
 
+# Golden-image comparison for the suites that render (raytrace, scene).
+add_library(ph_test_golden STATIC golden_image.cpp)
+target_link_libraries(ph_test_golden PUBLIC ph_test_util ph_raytrace)
+ph_target_defaults(ph_test_golden)
+
 ph_add_test(layering_test layering_test.cpp)
 add_subdirectory(core)
 add_subdirectory(scores)
-foreach(folder solver raytrace scene config apps)
+foreach(folder solver raytrace scene config apps scripts)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/CMakeLists.txt)
     add_subdirectory(${folder})
   endif()

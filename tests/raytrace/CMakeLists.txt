@@ -11,13 +11,16 @@ ph_add_test(raytrace_test
   obj_loader_test.cpp
   render_test.cpp
   texture_test.cpp
+  denoiser_test.cpp
+  subsurface_test.cpp
+  motion_blur_test.cpp
   LIBS ph_raytrace_test_scenes PkgConfig::OIIO)
 
 # χ² tests of every BSDF and the golden images: seconds in release, slow under ASan.
 ph_add_test(raytrace_statistical_test
   bsdf_test.cpp
   golden_test.cpp
-  LIBS ph_raytrace_test_scenes
+  LIBS ph_raytrace_test_scenes ph_test_golden
   LABELS slow)
 
 if(PH_BENCHMARKS)
@@ -25,4 +28,8 @@ if(PH_BENCHMARKS)
   add_executable(raytrace_benchmark render_benchmark.cpp)
   target_link_libraries(raytrace_benchmark PRIVATE ph_raytrace_test_scenes benchmark::benchmark)
   ph_target_defaults(raytrace_benchmark)
+  # Not a Google Benchmark: one measurement of error against a reference at equal time.
+  add_executable(raytrace_denoise_benchmark denoise_benchmark.cpp)
+  target_link_libraries(raytrace_denoise_benchmark PRIVATE ph_raytrace_test_scenes)
+  ph_target_defaults(raytrace_denoise_benchmark)
 endif()

@@ -108,7 +108,9 @@ TEST(Display, NeutralCurveAndSrgb) {
   EXPECT_LT(NeutralToneCurve(Color(100)).x, 1);
   EXPECT_GT(NeutralToneCurve(Color(100)).x, NeutralToneCurve(Color(5)).x);
   EXPECT_NEAR(SrgbEncode(0.5f), 0.7354f, 1e-4);
-  const DisplayTransform builtin(DisplayOptions{});
+  DisplayOptions no_config;
+  no_config.use_installed_config = false;
+  const DisplayTransform builtin(no_config);
   if (!std::getenv("OCIO")) {
     EXPECT_FALSE(builtin.uses_ocio());
     const auto px = builtin.Apply({Color(0), Color(std::nanf("")), Color(1e30f)}, 3, 1);
@@ -116,6 +118,27 @@ TEST(Display, NeutralCurveAndSrgb) {
     EXPECT_EQ(px[3], 0);  // NaN becomes black, never garbage
     EXPECT_GT(px[6], 250);
   }
+}
+
+TEST(Display, FilmicByDefaultWhenTheConfigIsInstalled) {
+  if (std::getenv("OCIO") || InstalledOcioConfig().empty()) {
+    GTEST_SKIP() << "$OCIO is set or blender-data is not installed (scripts/setup.sh)";
+  }
+  const DisplayTransform filmic{DisplayOptions{}};
+  EXPECT_TRUE(filmic.uses_ocio());
+  EXPECT_NE(filmic.description().find("/Filmic"), std::string::npos) << filmic.description();
+  // Filmic's shoulder: 16× middle grey is not yet white, and brighter stays brighter.
+  const auto px = filmic.Apply({Color(0.18f), Color(16 * 0.18f), Color(100)}, 3, 1);
+  EXPECT_GT(px[0], 80);
+  EXPECT_LT(px[0], 160);
+  EXPECT_LT(px[3], 250);
+  EXPECT_GT(px[3], px[0]);
+  EXPECT_GE(px[6], px[3]);
+  // Exposure: +1 stop is twice the radiance.
+  DisplayOptions brighter;
+  brighter.exposure_stops = 1;
+  EXPECT_EQ(DisplayTransform(brighter).Apply({Color(0.09f)}, 1, 1)[1],
+            filmic.Apply({Color(0.18f)}, 1, 1)[1]);
 }
 
 TEST(Display, OcioConfigViewIsApplied) {

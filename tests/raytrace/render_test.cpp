@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstring>
 
 #include "core/error.h"
@@ -80,6 +81,18 @@ TEST(Furnace, LosslessDielectricSphereReturnsTheEnvironment) {
   glass.kind = MaterialKind::kDielectric;
   glass.roughness = 0;
   Furnace(glass, MakeUniformEnvironment(Color(0.5f)), 0.5f);
+}
+
+TEST(Furnace, WhiteSubsurfaceSphereReturnsTheEnvironment) {
+  // A smooth surface over a medium that scatters and never absorbs: what the surface does not
+  // reflect, the walk brings back out (a mean free path of a quarter of the radius).
+  MaterialParams skin = MeasuredSkin();
+  skin.name = "white skin";
+  skin.roughness = 0;
+  skin.subsurface.sigma_a = Color(0);
+  skin.subsurface.sigma_s = Color(4);
+  skin.subsurface.g = 0.5f;
+  Furnace(skin, MakeUniformEnvironment(Color(0.5f)), 0.5f);
 }
 
 TEST(Furnace, ImportanceSampledMapOfConstantRadiance) {
@@ -201,6 +214,102 @@ TEST(Determinism, SameBytesAcrossRunsAndThreadCounts) {
   EXPECT_GT(sum / one.beauty.size(), 0.05);
 }
 
+Film AdaptiveCornellFilm(int threads) {
+  Scene scene;
+  testing::LoadCornellBox(&scene);
+  scene.Commit();
+  RenderOptions o;
+  o.width = 24;
+  o.height = 20;
+  o.spp = 64;
+  o.adaptive.enabled = true;
+  o.adaptive.min_spp = 4;
+  o.adaptive.target_relative_error = 0.1f;
+  o.threads = threads;
+  o.tile_px = 5;
+  return Render(scene, Camera(testing::CornellCamera(), o.width, o.height), o);
+}
+
+TEST(Determinism, AdaptiveSamplingGivesTheSameBytesAtAnyThreadCount) {
+  const Film one = AdaptiveCornellFilm(1), two = AdaptiveCornellFilm(2);
+  EXPECT_TRUE(SameBytes(one, two));
+  EXPECT_EQ(std::memcmp(one.sample_count.data(), two.sample_count.data(),
+                        one.sample_count.size() * sizeof(float)),
+            0);
+  // The allocation did adapt: counts between min and max, not all alike.
+  const auto [lo, hi] = std::minmax_element(one.sample_count.begin(), one.sample_count.end());
+  EXPECT_GE(*lo, 4);
+  EXPECT_LE(*hi, 64);
+  EXPECT_LT(*lo, *hi);
+}
+
+// A white diffuse sphere under a softbox, against a uniform (noiseless) background.
+Film SphereOnBackground(const RenderOptions& o, RenderStats* stats) {
+  Scene scene;
+  MaterialParams white;
+  white.name = "white";
+  const int m = scene.AddMaterial(Material(white));
+  scene.AddMesh(MakeSphere({0, 0, 0}, 0.5f, 48, 24, m));
+  scene.AddLight(MakeRectLight({-1, 2, -1}, {2, 0, 0}, {0, 0, 2}, Color(3)));
+  scene.AddLight(MakeUniformEnvironment(Color(0.2f)));
+  scene.Commit();
+  return Render(scene, Camera(LookingAtOrigin(3, 30), o.width, o.height), o, stats);
+}
+
+TEST(Adaptive, FlatBackgroundStopsEarlyAndTheObjectGetsTheSamples) {
+  RenderOptions o = Small(32, 256);
+  o.path.max_depth = 8;
+  o.adaptive.enabled = true;
+  o.adaptive.min_spp = 8;
+  o.adaptive.target_relative_error = 0.01f;
+  RenderStats stats;
+  const Film film = SphereOnBackground(o, &stats);
+  EXPECT_EQ(film.sample_count[film.Index(0, 0)], 8);      // background corner
+  EXPECT_EQ(film.sample_count[film.Index(16, 16)], 256);  // the sphere's centre
+  EXPECT_GT(stats.passes, 2);
+  EXPECT_LT(stats.mean_spp, 256);
+  EXPECT_GT(stats.mean_spp, 8);
+  // The relative error target is met wherever the budget allowed it.
+  for (size_t i = 0; i < film.beauty.size(); ++i) {
+    if (film.sample_count[i] >= 256) continue;
+    const float err = std::sqrt(Luminance(film.variance[i])) /
+                      (Luminance(film.beauty[i]) + o.adaptive.dark_floor);
+    EXPECT_LE(err, 0.012f) << i;
+  }
+}
+
+TEST(Render, VarianceEstimatesTheSpreadOfThePixelMeans) {
+  // A white plane under a uniform sky: every pixel has the same expected radiance, so the
+  // spread of the pixel values across the film is the variance of one pixel's estimate.
+  // Stratified samples make the true variance smaller than s²/n, never larger.
+  Scene scene;
+  MaterialParams white;
+  white.name = "white";
+  const int m = scene.AddMaterial(Material(white));
+  scene.AddMesh(MakeFloor(100, -1, m));
+  scene.AddLight(MakeUniformEnvironment(Color(1)));
+  scene.Commit();
+  CameraParams cp;
+  cp.eye = {0, 1, 0};
+  cp.look_at = {0, -1, 0};
+  cp.up = {0, 0, -1};
+  cp.fov_y_deg = 20;
+  RenderOptions o = Small(48, 16);
+  o.path.max_depth = 2;
+  const Film film = Render(scene, Camera(cp, 48, 48), o);
+  const Mean mean = PixelMean(film, 1);
+  const double spread = mean.stderr_ * mean.stderr_ * (film.beauty.size() - 1);
+  double predicted = 0;
+  for (const Color& v : film.variance)
+    predicted += v.y;
+  predicted /= film.variance.size();
+  EXPECT_GT(predicted, 0);
+  EXPECT_LT(spread, 1.1 * predicted);
+  EXPECT_GT(spread, 0.1 * predicted);
+  for (const float n : film.sample_count)
+    ASSERT_EQ(n, 16);
+}
+
 TEST(Render, AovsDescribeTheFirstHit) {
   Scene scene;
   MaterialParams red;
@@ -229,6 +338,10 @@ TEST(Render, BadOptionsAreErrors) {
   EXPECT_THROW(Render(scene, Camera(LookingAtOrigin(1, 40), 4, 4), o), Error);
   o.spp = 1;
   o.path.max_depth = 0;
+  EXPECT_THROW(Render(scene, Camera(LookingAtOrigin(1, 40), 4, 4), o), Error);
+  o = Small(4, 8);
+  o.adaptive.enabled = true;
+  o.adaptive.target_relative_error = 0;
   EXPECT_THROW(Render(scene, Camera(LookingAtOrigin(1, 40), 4, 4), o), Error);
 }
 

@@ -115,4 +115,29 @@ CameraParams MaterialSpheresCamera() {
   return c;
 }
 
+void BuildDenoiseScene(Scene* scene) {
+  MaterialParams floor;
+  floor.name = "textured floor";
+  floor.base = MakeNoiseTexture({0.15f, 0.35f, 0.5f}, {0.75f, 0.7f, 0.6f}, 6, 4);
+  scene->AddMesh(MakeFloor(8, 0, scene->AddMaterial(Material(floor))));
+  MaterialParams white;
+  white.name = "white";
+  scene->AddMesh(MakeSphere({-0.7f, 0.35f, 0}, 0.35f, 64, 32, scene->AddMaterial(Material(white))));
+  const int glossy = scene->AddMaterial(Material(GlossyPlastic({0.6f, 0.08f, 0.05f})));
+  scene->AddMesh(MakeSphere({0.05f, 0.4f, -0.2f}, 0.4f, 64, 32, glossy));
+  const int skin = scene->AddMaterial(Material(Skin({0.75f, 0.5f, 0.4f})));
+  scene->AddMesh(MakeSphere({0.75f, 0.25f, 0.3f}, 0.25f, 64, 32, skin));
+  scene->AddLight(MakeRectLight({-1.2f, 2.2f, 0.4f}, {0.8f, 0, 0}, {0, 0, 0.6f}, Color(12)));
+  scene->AddLight(
+      MakeGradientEnvironment({0.1f, 0.12f, 0.2f}, {0.2f, 0.2f, 0.2f}, {0.05f, 0.045f, 0.04f}));
+}
+
+CameraParams DenoiseSceneCamera() {
+  CameraParams c;
+  c.eye = {0, 1.2f, 2.6f};
+  c.look_at = {0, 0.3f, 0};
+  c.fov_y_deg = 38;
+  return c;
+}
+
 }  // namespace ph::raytrace::testing

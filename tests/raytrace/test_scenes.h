@@ -25,4 +25,9 @@ CameraParams CornellCamera();
 void BuildMaterialSpheres(Scene* scene);
 CameraParams MaterialSpheresCamera();
 
+// The denoiser's measurement scene: a glossy coated sphere, a diffuse and a skin sphere on a
+// noise-textured diffuse plane, lit by one rectangular softbox and a dim sky.
+void BuildDenoiseScene(Scene* scene);
+CameraParams DenoiseSceneCamera();
+
 }  // namespace ph::raytrace::testing

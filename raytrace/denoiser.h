@@ -1,0 +1,35 @@
+// An edge-avoiding à-trous wavelet denoiser for the film's beauty, guided by the albedo,
+// normal and depth AOVs and by the film's per-pixel variance (SVGF without the temporal part).
+#pragma once
+
+#include <vector>
+
+#include "raytrace/film.h"
+
+namespace ph::raytrace {
+
+// The filter of Schied et al., "Spatiotemporal Variance-Guided Filtering" (HPG 2017), §4.4:
+// the beauty is divided by the albedo (so texture and the edges between materials are not
+// blurred, only the irradiance), filtered by `levels` passes of a 5×5 B3-spline kernel with
+// holes of 2^i pixels whose weights stop at changes of depth, normal, albedo and — relative
+// to the noise the variance predicts — luminance (blurred 3×3 first, so that one pixel's
+// noise is not taken for an edge), and multiplied by the albedo again. The defaults were
+// chosen on tests/raytrace/denoise_benchmark.cpp's scene.
+struct DenoiseOptions {
+  int levels = 5;             // passes; the footprint is 1 + 4 (2^levels − 1) pixels wide
+  float sigma_luminance = 4;  // σ_l: luminance steps, in standard deviations of the noise
+  float sigma_normal = 64;    // σ_n: the weight is max(0, n_p·n_q)^σ_n
+  float sigma_depth = 3;      // σ_z: depth steps, in units of the local depth gradient
+  float sigma_albedo = 0.1f;  // albedo steps (largest channel difference) that weigh e^-1
+  // Fireflies (see ClampFireflies in denoiser.cpp) are scaled down to this many standard
+  // deviations above their neighbourhood; 0 keeps them.
+  float firefly_sigma = 2;
+  int threads = 0;  // 0: all cores; the result does not depend on it
+};
+
+// Returns the denoised beauty (linear RGB, rows from the top, film.width × film.height).
+// Reads film.beauty, variance, albedo, normal and depth; pixels that saw nothing (depth 0
+// and a zero normal) are filtered only with each other. Throws ph::Error on bad options.
+std::vector<Color> Denoise(const Film& film, const DenoiseOptions& options = {});
+
+}  // namespace ph::raytrace

@@ -1,0 +1,249 @@
+// Measures raw, adaptive and denoised renders of the denoiser scene against a high-spp
+// reference: relative MSE, SSIM and time, and the denoiser's time on a 1920×1080 film.
+// Usage: raytrace_denoise_benchmark [--size W H] [--ref-spp N] [--out DIR]
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <ctime>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "raytrace/denoiser.h"
+#include "raytrace/display.h"
+#include "raytrace/image_io.h"
+#include "raytrace/render.h"
+#include "tests/raytrace/test_scenes.h"
+
+namespace ph::raytrace {
+namespace {
+
+namespace fs = std::filesystem;
+
+double Seconds(std::chrono::steady_clock::time_point since) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
+}
+
+// Relative MSE (Rousselle et al. 2011): (x − r)² / (r² + 0.01), over pixels and channels.
+double RelativeMse(const std::vector<Color>& x, const std::vector<Color>& r) {
+  double s = 0;
+  for (size_t i = 0; i < x.size(); ++i) {
+    for (int c = 0; c < 3; ++c) {
+      const double d = x[i][c] - r[i][c];
+      s += d * d / (r[i][c] * r[i][c] + 0.01);
+    }
+  }
+  return s / (3 * x.size());
+}
+
+// SSIM (Wang et al. 2004, eq. 13) of the display-referred images (neutral curve + sRGB), an
+// 11×11 Gaussian window of σ 1.5 px, averaged over pixels and channels.
+double Ssim(const std::vector<Color>& x, const std::vector<Color>& r, int w, int h) {
+  auto display = [](const std::vector<Color>& img, int c) {
+    std::vector<float> v(img.size());
+    for (size_t i = 0; i < img.size(); ++i)
+      v[i] = SrgbEncode(NeutralToneCurve(Max(img[i], Color(0)))[c]);
+    return v;
+  };
+  float g[11];
+  float gs = 0;
+  for (int i = 0; i < 11; ++i)
+    gs += g[i] = std::exp(-(i - 5) * (i - 5) / (2 * 1.5f * 1.5f));
+  for (float& v : g)
+    v /= gs;
+  constexpr double c1 = 0.01 * 0.01, c2 = 0.03 * 0.03;
+  double total = 0;
+  for (int c = 0; c < 3; ++c) {
+    const auto a = display(x, c), b = display(r, c);
+    for (int y = 5; y < h - 5; ++y) {
+      for (int px = 5; px < w - 5; ++px) {
+        double ma = 0, mb = 0, aa = 0, bb = 0, ab = 0;
+        for (int dy = -5; dy <= 5; ++dy) {
+          for (int dx = -5; dx <= 5; ++dx) {
+            const double k = g[dx + 5] * g[dy + 5];
+            const size_t i = static_cast<size_t>(y + dy) * w + px + dx;
+            ma += k * a[i];
+            mb += k * b[i];
+            aa += k * a[i] * a[i];
+            bb += k * b[i] * b[i];
+            ab += k * a[i] * b[i];
+          }
+        }
+        const double va = aa - ma * ma, vb = bb - mb * mb, cov = ab - ma * mb;
+        total += (2 * ma * mb + c1) * (2 * cov + c2) / ((ma * ma + mb * mb + c1) * (va + vb + c2));
+      }
+    }
+  }
+  return total / (3.0 * (w - 10) * (h - 10));
+}
+
+struct Setup {
+  int width = 320, height = 240, ref_spp = 8192;
+  fs::path out = "denoise_benchmark";
+  bool quick = false;    // only 64 spp, raw and denoised
+  bool hd_only = false;  // only the denoiser's time on a 1920×1080 film
+};
+
+RenderOptions Options(const Setup& s, int spp) {
+  RenderOptions o;
+  o.width = s.width;
+  o.height = s.height;
+  o.spp = spp;
+  o.seed = 7;
+  o.threads = 2;
+  return o;
+}
+
+// The material ids of the film, for the error by material (-1: background).
+std::vector<float> g_material;
+
+void Report(const char* name, const std::vector<Color>& img, const std::vector<Color>& ref,
+            const Setup& s, double seconds, double mean_spp) {
+  std::printf("%-34s %8.1f %9.3f %11.3e %8.4f", name, mean_spp, seconds, RelativeMse(img, ref),
+              Ssim(img, ref, s.width, s.height));
+  // The share of each material in the total squared relative error.
+  if (std::getenv("PH_BY_MATERIAL")) {
+    double by[8] = {};
+    for (size_t i = 0; i < img.size(); ++i) {
+      for (int c = 0; c < 3; ++c) {
+        const double d = img[i][c] - ref[i][c];
+        by[static_cast<int>(g_material[i]) + 1] += d * d / (ref[i][c] * ref[i][c] + 0.01);
+      }
+    }
+    for (const double b : by)
+      std::printf(" %.2e", b / (3 * img.size()));
+  }
+  std::printf("\n");
+  std::fflush(stdout);
+}
+
+// The denoiser's options, overridable for tuning: PH_DN="levels sigma_l sigma_n sigma_z sigma_a".
+DenoiseOptions Tuned() {
+  DenoiseOptions d;
+  if (const char* e = std::getenv("PH_DN")) {
+    std::sscanf(e, "%d %f %f %f %f %f", &d.levels, &d.sigma_luminance, &d.sigma_normal,
+                &d.sigma_depth, &d.sigma_albedo, &d.firefly_sigma);
+  }
+  return d;
+}
+
+void WritePreview(const Setup& s, const std::string& name, const std::vector<Color>& img) {
+  const DisplayTransform display(DisplayOptions{});
+  WritePng((s.out / (name + ".png")).string(), s.width, s.height,
+           display.Apply(img, s.width, s.height));
+  WriteRgbExr((s.out / (name + ".exr")).string(), s.width, s.height, img);
+}
+
+// The denoiser alone on a full-HD film: wall time, and CPU time (the machine may be shared).
+int DenoiseHd(const Setup& s, const Scene& scene) {
+  Setup hd = s;
+  hd.width = 1920;
+  hd.height = 1080;
+  const Camera hd_camera(testing::DenoiseSceneCamera(), hd.width, hd.height);
+  const Film film = Render(scene, hd_camera, Options(hd, 2));
+  for (const int threads : {1, 2}) {
+    DenoiseOptions d;
+    d.threads = threads;
+    const auto t = std::chrono::steady_clock::now();
+    const std::clock_t cpu = std::clock();
+    const auto out = Denoise(film, d);
+    std::printf("denoise 1920x1080, %d thread(s): %.2f s wall, %.2f s CPU\n", threads, Seconds(t),
+                static_cast<double>(std::clock() - cpu) / CLOCKS_PER_SEC);
+  }
+  return 0;
+}
+
+int Main(int argc, char** argv) {
+  Setup s;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--size" && i + 2 < argc) {
+      s.width = std::atoi(argv[++i]);
+      s.height = std::atoi(argv[++i]);
+    } else if (a == "--ref-spp" && i + 1 < argc) {
+      s.ref_spp = std::atoi(argv[++i]);
+    } else if (a == "--quick") {
+      s.quick = true;
+    } else if (a == "--hd-only") {
+      s.hd_only = true;
+    } else if (a == "--out" && i + 1 < argc) {
+      s.out = argv[++i];
+    } else {
+      std::fprintf(stderr,
+                   "usage: %s [--size W H] [--ref-spp N] [--out DIR] [--quick] [--hd-only]\n",
+                   argv[0]);
+      return 2;
+    }
+  }
+  fs::create_directories(s.out);
+  Scene scene;
+  testing::BuildDenoiseScene(&scene);
+  scene.Commit();
+  const Camera camera(testing::DenoiseSceneCamera(), s.width, s.height);
+
+  if (s.hd_only) return DenoiseHd(s, scene);
+  // The reference, cached: it is the expensive part.
+  const fs::path ref_path =
+      s.out / ("reference_" + std::to_string(s.width) + "x" + std::to_string(s.height) + "_" +
+               std::to_string(s.ref_spp) + ".exr");
+  std::vector<Color> ref;
+  if (fs::exists(ref_path)) {
+    int w, h;
+    ref = ReadRgb(ref_path.string(), &w, &h);
+  } else {
+    RenderStats st;
+    RenderOptions o = Options(s, s.ref_spp);
+    o.seed = 1000003;  // independent of the runs measured against it
+    const Film film = Render(scene, camera, o, &st);
+    std::printf("reference: %d spp in %.1f s\n", s.ref_spp, st.seconds);
+    WriteExr(ref_path.string(), film, ExrMetadata{});
+    ref = film.beauty;
+  }
+  WritePreview(s, "reference", ref);
+
+  std::printf("%dx%d, reference %d spp, 2 threads\n", s.width, s.height, s.ref_spp);
+  std::printf("%-34s %8s %9s %11s %8s\n", "run", "mean spp", "seconds", "relMSE", "SSIM");
+  for (const int spp : s.quick ? std::vector<int>{64} : std::vector<int>{16, 64, 256, 1024}) {
+    RenderStats st;
+    Film film = Render(scene, camera, Options(s, spp), &st);
+    g_material = film.material_id;
+    Report(("raw " + std::to_string(spp) + " spp").c_str(), film.beauty, ref, s, st.seconds,
+           st.mean_spp);
+    WritePreview(s, "raw_" + std::to_string(spp), film.beauty);
+    const auto t = std::chrono::steady_clock::now();
+    film.denoised = Denoise(film, Tuned());
+    const double dt = Seconds(t);
+    Report(("raw " + std::to_string(spp) + " spp + denoised").c_str(), film.denoised, ref, s,
+           st.seconds + dt, st.mean_spp);
+    WritePreview(s, "denoised_" + std::to_string(spp), film.denoised);
+  }
+  if (s.quick) return 0;
+  for (const float target : {0.1f, 0.05f, 0.03f}) {
+    RenderOptions o = Options(s, 1024);
+    o.adaptive.enabled = true;
+    o.adaptive.min_spp = 16;
+    o.adaptive.target_relative_error = target;
+    RenderStats st;
+    Film film = Render(scene, camera, o, &st);
+    char name[64];
+    std::snprintf(name, sizeof name, "adaptive %.2f (16..1024)", target);
+    Report(name, film.beauty, ref, s, st.seconds, st.mean_spp);
+    const auto t = std::chrono::steady_clock::now();
+    film.denoised = Denoise(film, Tuned());
+    const double dt = Seconds(t);
+    std::snprintf(name, sizeof name, "adaptive %.2f + denoised", target);
+    Report(name, film.denoised, ref, s, st.seconds + dt, st.mean_spp);
+    std::snprintf(name, sizeof name, "adaptive_%.2f_denoised", target);
+    WritePreview(s, name, film.denoised);
+  }
+
+  return DenoiseHd(s, scene);
+}
+
+}  // namespace
+}  // namespace ph::raytrace
+
+int main(int argc, char** argv) {
+  return ph::raytrace::Main(argc, argv);
+}

@@ -1,0 +1,187 @@
+// The denoiser on synthetic films with known answers: noise goes, edges and highlights stay.
+#include "raytrace/denoiser.h"
+
+#include <OpenImageIO/imageio.h>
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+
+#include <cstring>
+#include <filesystem>
+#include <functional>
+
+#include "core/error.h"
+#include "raytrace/image_io.h"
+#include "raytrace/sampler.h"
+
+namespace ph::raytrace {
+namespace {
+
+constexpr int kSize = 64;
+
+// Uniform noise of standard deviation sigma, from the renderer's own hash.
+float Noise(uint32_t i, uint32_t c, float sigma) {
+  const float u = (HashCombine(Hash32(i), c) >> 8) * 0x1p-24f;
+  return (u - 0.5f) * sigma * std::sqrt(12.0f);
+}
+
+// A film seen head-on at depth 2 m whose true beauty is truth(x, y) and whose samples carry
+// noise of standard deviation sigma; albedo(x, y) and normal(x, y) are the AOVs.
+struct Synthetic {
+  Film film{kSize, kSize};
+  std::vector<Color> truth;
+};
+
+Synthetic Make(const std::function<Color(int, int)>& albedo,
+               const std::function<Color(int, int)>& irradiance,
+               const std::function<Vec3(int, int)>& normal, float sigma) {
+  Synthetic s;
+  s.truth.resize(s.film.beauty.size());
+  for (int y = 0; y < kSize; ++y) {
+    for (int x = 0; x < kSize; ++x) {
+      const size_t i = s.film.Index(x, y);
+      s.film.albedo[i] = albedo(x, y);
+      s.film.normal[i] = normal(x, y);
+      s.film.depth[i] = 2;
+      s.truth[i] = albedo(x, y) * irradiance(x, y);
+      Color noisy;
+      for (int c = 0; c < 3; ++c)
+        noisy[c] = s.truth[i][c] + Noise(static_cast<uint32_t>(i), c, sigma);
+      s.film.beauty[i] = noisy;
+      s.film.variance[i] = Color(sigma * sigma);
+    }
+  }
+  return s;
+}
+
+double Mse(const std::vector<Color>& a, const std::vector<Color>& b) {
+  double s = 0;
+  for (size_t i = 0; i < a.size(); ++i) {
+    for (int c = 0; c < 3; ++c)
+      s += (a[i][c] - b[i][c]) * (a[i][c] - b[i][c]);
+  }
+  return s / (3 * a.size());
+}
+
+const auto kUp = [](int, int) { return Vec3(0, 0, 1); };
+
+TEST(Denoiser, RemovesNoiseOnAFlatSurface) {
+  const Synthetic s = Make([](int, int) { return Color(0.6f); },
+                           [](int, int) { return Color(0.8f, 0.7f, 0.5f); }, kUp, 0.1f);
+  const auto out = Denoise(s.film);
+  const double before = Mse(s.film.beauty, s.truth), after = Mse(out, s.truth);
+  EXPECT_NEAR(before, 0.01, 0.001);
+  // The 125-pixel footprint averages hundreds of pixels; a factor of 50 is a loose bound.
+  EXPECT_LT(after, before / 50) << before << " -> " << after;
+}
+
+TEST(Denoiser, KeepsAlbedoEdgesSharp) {
+  // A black key beside a white one: albedo 0.05 | 0.8 at x = 32, the same light on both.
+  const Synthetic s = Make([](int x, int) { return Color(x < kSize / 2 ? 0.05f : 0.8f); },
+                           [](int, int) { return Color(1); }, kUp, 0.05f);
+  const auto out = Denoise(s.film);
+  for (int y = 0; y < kSize; ++y) {
+    for (const int x : {kSize / 2 - 1, kSize / 2}) {
+      const size_t i = s.film.Index(x, y);
+      EXPECT_NEAR(out[i].y, s.truth[i].y, 0.03) << x << ", " << y;
+    }
+  }
+}
+
+TEST(Denoiser, KeepsIrradianceEdgesAtNormalChanges) {
+  // A fold: the left half faces the light (irradiance 1), the right half does not (0.1).
+  const Synthetic s =
+      Make([](int, int) { return Color(0.5f); },
+           [](int x, int) { return Color(x < kSize / 2 ? 1.0f : 0.1f); },
+           [](int x, int) { return x < kSize / 2 ? Vec3(0, 0, 1) : Vec3(1, 0, 0); }, 0.05f);
+  const auto out = Denoise(s.film);
+  for (int y = 0; y < kSize; ++y) {
+    for (const int x : {kSize / 2 - 1, kSize / 2}) {
+      const size_t i = s.film.Index(x, y);
+      EXPECT_NEAR(out[i].x, s.truth[i].x, 0.03) << x << ", " << y;
+    }
+  }
+}
+
+TEST(Denoiser, KeepsAHighlightThatTheNoiseCannotExplain) {
+  // A 2×2 specular highlight 20 noise deviations above the surface around it.
+  auto bright = [](int x, int y) { return x / 2 == 16 && y / 2 == 16; };
+  const Synthetic s =
+      Make([](int, int) { return Color(0.5f); },
+           [&](int x, int y) { return Color(bright(x, y) ? 2.0f : 0.2f); }, kUp, 0.05f);
+  const auto out = Denoise(s.film);
+  const size_t i = s.film.Index(32, 32), j = s.film.Index(36, 32);
+  EXPECT_NEAR(out[i].x, s.truth[i].x, 0.1 * s.truth[i].x);
+  EXPECT_NEAR(out[j].x, s.truth[j].x, 0.02);
+}
+
+TEST(Denoiser, ANoiselessImageIsUnchanged) {
+  const Synthetic s =
+      Make([](int x, int) { return Color(0.2f + 0.01f * x); },
+           [](int x, int y) { return Color(((x / 8 + y / 8) % 2) ? 1.0f : 0.3f); }, kUp, 0);
+  const auto out = Denoise(s.film);
+  EXPECT_LT(Mse(out, s.truth), 1e-12);
+}
+
+TEST(Denoiser, SameBytesAtAnyThreadCountAndNoNaN) {
+  Synthetic s =
+      Make([](int, int) { return Color(0.5f); }, [](int, int) { return Color(1); }, kUp, 0.2f);
+  // Background (nothing hit), a NaN sample and a black albedo must not poison anything.
+  for (int x = 0; x < kSize; ++x) {
+    const size_t i = s.film.Index(x, 0);
+    s.film.depth[i] = 0;
+    s.film.normal[i] = Vec3(0);
+    s.film.albedo[i] = Color(0);
+  }
+  s.film.beauty[s.film.Index(5, 5)] = Color(std::nanf(""));
+  s.film.albedo[s.film.Index(9, 9)] = Color(0);
+  DenoiseOptions one, two;
+  one.threads = 1;
+  two.threads = 2;
+  const auto a = Denoise(s.film, one), b = Denoise(s.film, two);
+  ASSERT_EQ(a.size(), b.size());
+  EXPECT_EQ(std::memcmp(a.data(), b.data(), a.size() * sizeof(Color)), 0);
+  for (const Color& c : a)
+    ASSERT_TRUE(IsFinite(c));
+}
+
+TEST(Denoiser, BadOptionsAreErrors) {
+  const Film film(4, 4);
+  DenoiseOptions o;
+  o.levels = -1;
+  EXPECT_THROW(Denoise(film, o), Error);
+  o = {};
+  o.sigma_luminance = 0;
+  EXPECT_THROW(Denoise(film, o), Error);
+}
+
+TEST(Denoiser, ExrKeepsTheRawBeautyBesideTheDenoisedOne) {
+  Synthetic s =
+      Make([](int, int) { return Color(0.5f); }, [](int, int) { return Color(1); }, kUp, 0.1f);
+  s.film.denoised = Denoise(s.film);
+  const auto path = std::filesystem::temp_directory_path() /
+                    ("ph_denoiser_" + std::to_string(::getpid()) + ".exr");
+  WriteExr(path.string(), s.film, ExrMetadata{});
+  auto in = OIIO::ImageInput::open(path.string());
+  ASSERT_TRUE(in);
+  const OIIO::ImageSpec spec = in->spec();
+  std::vector<float> px(static_cast<size_t>(kSize) * kSize * spec.nchannels);
+  ASSERT_TRUE(in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, px.data()));
+  in->close();
+  std::filesystem::remove(path);
+  const int r = spec.channelindex("R"), raw = spec.channelindex("raw.R"),
+            var = spec.channelindex("variance.R");
+  ASSERT_GE(r, 0);
+  ASSERT_GE(raw, 0);
+  ASSERT_GE(var, 0);
+  EXPECT_EQ(spec.channelformat(raw), OIIO::TypeDesc::HALF);
+  const size_t i = s.film.Index(7, 9);
+  const float* p = &px[i * spec.nchannels];
+  EXPECT_NEAR(p[r], s.film.denoised[i].x, 1e-3);
+  EXPECT_NEAR(p[raw], s.film.beauty[i].x, 1e-3);
+  EXPECT_NEAR(p[var], 0.01f, 1e-6);
+  EXPECT_GT(std::abs(p[r] - p[raw]), 1e-3);
+}
+
+}  // namespace
+}  // namespace ph::raytrace
