@@ -6,6 +6,7 @@
 
 #include "apps/commands.h"
 #include "apps/motion_json.h"
+#include "solver/motion_builder.h"
 #include "solver/motion_metrics.h"
 
 namespace ph::apps {
@@ -46,11 +47,18 @@ void AddMetricsCommand(CLI::App& app) {
   cmd->callback([flags] {
     const LoadedMotion loaded = ReadMotionFile(flags->motion);
     const solver::ArmModelOptions arm = ToArmModelOptions(loaded.config);
-    const solver::ArmModel left(arm, solver::Side::kLeft), right(arm, solver::Side::kRight);
+    // The shoulders where `motion` placed them: from the same notes.
+    const solver::Keyboard& keyboard = solver::DefaultKeyboard();
+    const solver::ArmModel left(
+        solver::PlacedArmOptions(arm, solver::Side::kLeft, loaded.notes, keyboard),
+        solver::Side::kLeft);
+    const solver::ArmModel right(
+        solver::PlacedArmOptions(arm, solver::Side::kRight, loaded.notes, keyboard),
+        solver::Side::kRight);
     solver::MetricsOptions options;
     options.fps = loaded.config.fps;
-    const solver::MotionMetrics m = solver::ComputeMotionMetrics(
-        *loaded.motion, loaded.notes, left, right, solver::DefaultKeyboard(), options);
+    const solver::MotionMetrics m =
+        solver::ComputeMotionMetrics(*loaded.motion, loaded.notes, left, right, keyboard, options);
     if (flags->json) {
       nlohmann::json j = MetricsJson(m);
       j["config"] = {{"score", loaded.config.score},

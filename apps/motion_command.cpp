@@ -159,8 +159,12 @@ void Run(const MotionFlags& flags) {
     for (scores::Note& n : p.notes)
       n.finger.reset();
   solver::AssignFingering(p);
-  const solver::ArmModel left(arm, solver::Side::kLeft), right(arm, solver::Side::kRight);
   const solver::Keyboard& keyboard = solver::DefaultKeyboard();
+  // Each shoulder placed for its hand's keys (`metrics` places them again from the notes).
+  const solver::ArmModel left(solver::PlacedArmOptions(arm, solver::Side::kLeft, p.notes, keyboard),
+                              solver::Side::kLeft);
+  const solver::ArmModel right(
+      solver::PlacedArmOptions(arm, solver::Side::kRight, p.notes, keyboard), solver::Side::kRight);
   const solver::BuiltMotion built = solver::BuildMotion(p, left, right, keyboard, options);
   const solver::Motion& motion = built.motion;
 
@@ -182,6 +186,10 @@ void Run(const MotionFlags& flags) {
       nlohmann::json j;
       j["config"] = ConfigJson(c, options);
       j["joint_names"] = solver::kJointNames;
+      // The shoulder joint centres the arms were placed at (K, m; PlacedArmOptions).
+      for (const solver::ArmModel* model : {&left, &right})
+        j["shoulders_K_m"][model == &left ? "left" : "right"] = {
+            model->p_KS().x(), model->p_KS().y(), model->p_KS().z()};
       j["warnings"] = motion.warnings;
       j["notes"] = NotesJson(p.notes);
       j["key_poses"] = KeyPosesJson(motion);

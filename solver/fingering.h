@@ -43,6 +43,9 @@ struct FingeringOptions {
   double thumb_passing_black = 3.0;
   // The same finger on two different keys one after the other (a legato break).
   double same_finger = 4.0;
+  // And when the second onset comes within fast_repeat_s, whatever the hand does (a hand shift
+  // does not hide it): the finger must come out of one key and get into the next at once.
+  double same_finger_fast = 4.0;
   // A repeated note: the same finger when fast, a change of finger when slow.
   double fast_repeat_same = 4.0;
   double slow_repeat_change = 1.0;

@@ -138,6 +138,7 @@ double TransitionCost(const Slice& a, const FingerState& sa, const Slice& b, con
       }
       if (sa[i] == sb[j]) {
         moves += o.same_finger;
+        fixed += fast ? o.same_finger_fast : 0.0;
         continue;
       }
       moves += SpanCost(sa[i], ka.pos, sb[j], kb.pos, o) + SequenceRules(ka, sa[i], kb, sb[j], o);

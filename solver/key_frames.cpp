@@ -54,6 +54,9 @@ std::vector<double> PlayedReleases(const scores::Performance& performance,
   std::vector<double> release(notes.size());
   std::array<int, 128> next{};  // by pitch: the next note's index, scanning backwards
   next.fill(-1);
+  std::array<std::array<int, kNumFingers>, 2> next_finger;  // by hand and finger, likewise
+  for (auto& hand : next_finger)
+    hand.fill(-1);
   for (std::size_t k = notes.size(); k-- > 0;) {
     const scores::Note& n = notes[k];
     release[k] = n.release_s;
@@ -64,6 +67,14 @@ std::vector<double> PlayedReleases(const scores::Performance& performance,
       release[k] = std::min(n.release_s, std::max(0.5 * (n.onset_s + notes[j].onset_s),
                                                   notes[j].onset_s - options.repeat_gap_s));
     next[n.pitch] = static_cast<int>(k);
+    if (!n.finger || *n.finger < 1 || *n.finger > kNumFingers) continue;
+    int& same = next_finger[n.hand == scores::Hand::kLeft][*n.finger - 1];
+    // The same finger goes on to another key at once (legato): it lets go in time to get there.
+    if (same >= 0 && notes[same].pitch != n.pitch &&
+        notes[same].onset_s - release[k] < options.finger_transfer_s)
+      release[k] = std::min(release[k], std::max(0.5 * (n.onset_s + notes[same].onset_s),
+                                                 notes[same].onset_s - options.finger_transfer_s));
+    same = static_cast<int>(k);
   }
   return release;
 }
@@ -131,8 +142,10 @@ std::vector<KeyFrame> PlanKeyFrames(const scores::Performance& performance, scor
       double& last = finger_release[*n.finger - 1];
       const double bound =
           std::max(LatestBefore(anchors, n.onset_s, merge), last <= n.onset_s ? last : -INFINITY);
-      double t = n.onset_s - options.pre_keying_s;
-      if (t <= bound + merge) t = 0.5 * (bound + n.onset_s);
+      // Never in the first half of the time since that bound: the hand moves on from the
+      // previous frame's pose no faster than it comes down onto this key.
+      double t = std::max(n.onset_s - options.pre_keying_s, 0.5 * (bound + n.onset_s));
+      if (!std::isfinite(t)) t = n.onset_s - options.pre_keying_s;
       if (n.onset_s - t >= options.min_pre_keying_s) pre[i] = t;
       last = std::max(last, release[i]);
     }

@@ -26,6 +26,10 @@ struct KeyFrameOptions {
   // reader's "released at the new onset") is let go this long before the new onset instead (at
   // most half way into the note), so that it rises before it is struck.
   double repeat_gap_s = 0.060;
+  // A finger that plays another key next, less than this after its release (a legato line the
+  // fingering gives one finger), is let go this long before that onset (at most half way into
+  // its note): it needs the time to come out of one key and get over the next.
+  double finger_transfer_s = 0.050;
   // Moments closer than this are one key frame (a chord's notes, a release at the next onset).
   double merge_s = 1e-4;
   // Dense passages: a pre-keying frame squeezed between its lower bound and the onset is
@@ -63,7 +67,8 @@ std::vector<Eigen::Vector3d> StrikePoints(const scores::Performance& performance
                                           const Keyboard& keyboard);
 
 // The release each note is played with: its release_s, or earlier for a key struck again
-// (KeyFrameOptions::repeat_gap_s). One per note of the performance, s.
+// (KeyFrameOptions::repeat_gap_s) or a finger going on to another key
+// (KeyFrameOptions::finger_transfer_s). One per note of the performance, s.
 std::vector<double> PlayedReleases(const scores::Performance& performance,
                                    const KeyFrameOptions& options);
 
@@ -74,11 +79,12 @@ std::vector<double> PlayedReleases(const scores::Performance& performance,
 //  played release (PlayedReleases); released (pad y_over above the key) at release +
 //  release_lift_s; group b adds pre-keying at onset − pre_keying_s, and the finger waits y_over
 //  above its key at any frame between its pre-keying and its onset. Dense passages: the pre-keying
-//  moment must fall after its lower bound, the later of the same finger's previous release and the
-//  hand's previous keying or release moment; when onset − pre_keying_s is not later, it moves to
-//  the middle between that bound and the onset, and is dropped when less than min_pre_keying_s
-//  would remain. When one finger gets two roles at one frame, keying and holding win over
-//  pre-keying, which wins over released; between equals, the later note.
+//  moment has a lower bound, the later of the same finger's previous release and the hand's
+//  previous keying or release moment; it is onset − pre_keying_s or the middle between that bound
+//  and the onset, whichever is later (so the hand never has to get there in less time than it
+//  then waits), and is dropped when less than min_pre_keying_s would remain. When one finger gets
+//  two roles at one frame, keying and holding win over pre-keying, which wins over released;
+//  between equals, the later note.
 std::vector<KeyFrame> PlanKeyFrames(const scores::Performance& performance, scores::Hand hand,
                                     const Keyboard& keyboard, const KeyFrameOptions& options,
                                     std::vector<std::string>* warnings = nullptr);

@@ -3,6 +3,7 @@
 #include "solver/key_poses.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 
@@ -23,9 +24,26 @@ double KeyTopBelow(const Keyboard& keyboard, double x, double z, double slack_m)
   return top;
 }
 
+double FloorBelow(const Keyboard& keyboard, double x, double z, double slack_m,
+                  double front_margin_m) {
+  const double top = KeyTopBelow(keyboard, x, z, slack_m);
+  const double w = keyboard.options().white_pitch_m;
+  // In front of the keys: the key slip and the keybed's front rail, at the white tops' height.
+  if (z > 0 && z <= front_margin_m && x >= 0 && x <= kNumWhiteKeys * w) return std::max(top, 0.0);
+  return top;
+}
+
 namespace {
 
-KeyFrame Between(const KeyFrame& fa, const KeyFrame& fb, double s);
+KeyFrame Between(const Keyboard& keyboard, const KeyFrame& fa, const KeyFrame& fb, double s,
+                 double clearance_m, double slack_m, double front_margin_m, double strike_s);
+
+// The key a finger's target presses (its pad below that key's top), or -1: a pad may enter
+// only such a key between two key poses.
+int PressedKey(const Keyboard& keyboard, const FingerTarget& target) {
+  if (target.role == FingerRole::kFree || !Keyboard::HasKey(target.pitch)) return -1;
+  return target.p_KF.y() < keyboard.key(target.pitch).top_y ? target.pitch : -1;
+}
 
 class PoseSolver {
  public:
@@ -33,10 +51,11 @@ class PoseSolver {
              std::vector<std::string>* warnings)
       : model_(model), keyboard_(keyboard), options_(options), warnings_(warnings) {}
 
-  // The frame's pose; an unreachable one is retried without its waiting (pre-keying) fingers,
-  // then without its held keys.
+  // The frame's pose; an unreachable one is retried without its released fingers' targets, then
+  // without its held keys, then without its waiting (pre-keying) fingers too.
   KeyPose Solve(const KeyFrame& frame, const JointVector& q0);
-  enum Drop { kKeepAll, kDropPreKeying, kDropHolds };
+  // The fingers freed: none; released ones; released ones and holds; all but the striking ones.
+  enum Drop { kKeepAll, kDropReleased, kDropHolds, kDropAll };
   KeyPose Solve(const KeyFrame& frame, const JointVector& q0, Drop drop);
   // SolveKeyPose from q0, and from q_b when q0 does not reach; guarded: a non-finite pose
   // (an IK defect, fixed, once seen with method B) is reported as unreachable at the start
@@ -48,6 +67,12 @@ class PoseSolver {
   // re-solve, max_clearance_passes times.
   IkResult Clear(KeyPoseTargets targets, IkResult result, double clearance_m, double slack_m,
                  bool height_only, KeyPose* pose);
+  // Whether `drop` lets a finger of this role go.
+  static bool Dropped(Drop drop, FingerRole role);
+  // Frees the fingers the last Solve(frame, q0) let go in `frame`, so that the in-between frames
+  // next to it do not bring them back; returns, per finger, the note whose held key it let go
+  // (or −1).
+  std::array<int, kNumFingers> FreeDropped(KeyFrame* frame) const;
   // Records a pose kept in the motion: an unreachable one becomes a warning.
   void Accept(const KeyPose& pose);
   // Appends the in-between frames and poses that (a, b) needs, in time order, bisecting where
@@ -67,37 +92,74 @@ class PoseSolver {
   IkWorkspace ws_;
   ArmData data_;
   bool in_between_ = false;  // solving an in-between frame
+  Drop drop_ = kKeepAll;     // what the last Solve(frame, q0) let go
 };
 
+std::array<int, kNumFingers> PoseSolver::FreeDropped(KeyFrame* frame) const {
+  std::array<int, kNumFingers> let_go;
+  let_go.fill(-1);
+  for (int f = 0; f < kNumFingers; ++f) {
+    FingerTarget& target = frame->fingers[f];
+    if (target.role == FingerRole::kFree || !Dropped(drop_, target.role)) continue;
+    if (target.role == FingerRole::kHolding) let_go[f] = target.note;
+    target = FingerTarget{};
+  }
+  return let_go;
+}
+
 KeyPose PoseSolver::Solve(const KeyFrame& frame, const JointVector& q0) {
+  drop_ = kKeepAll;
   KeyPose pose = Solve(frame, q0, kKeepAll);
   if (pose.status == IkStatus::kConverged) return pose;
-  bool holds = false, pre = false;
+  bool holds = false, pre = false, released = false;
   for (const FingerTarget& f : frame.fingers) {
     holds |= f.role == FingerRole::kHolding;
     pre |= f.role == FingerRole::kPreKeying;
+    released |= f.role == FingerRole::kReleased;
+  }
+  // A finger that has let its key go need not wait over it: free (and kept clear of the keys),
+  // it does not stop the hand from moving on.
+  if (released) {
+    KeyPose moved = Solve(frame, q0, kDropReleased);
+    moved.iterations += pose.iterations;
+    if (moved.status == IkStatus::kConverged || moved.residual_m < pose.residual_m) {
+      pose = moved;
+      drop_ = kDropReleased;
+    }
+    if (pose.status == IkStatus::kConverged) return pose;
   }
   if (!holds) return pose;
-  // A stretch the hand cannot make: first let the waiting fingers approach later, then let
-  // the held keys go (the pedal's job) and strike.
-  if (pre) {
-    KeyPose later = Solve(frame, q0, kDropPreKeying);
-    if (later.status == IkStatus::kConverged) return later;
+  // A stretch the hand cannot make: let the held keys go (the pedal's job) and approach or
+  // strike the next; only when even that fails, let the waiting fingers approach later too.
+  // (Delaying the approach instead makes the hand jump at the strike.)
+  KeyPose let_go = Solve(frame, q0, kDropHolds);
+  Drop drop = kDropHolds;
+  if (pre && let_go.status != IkStatus::kConverged) {
+    KeyPose later = Solve(frame, q0, kDropAll);
+    if (later.status == IkStatus::kConverged || later.residual_m < let_go.residual_m) {
+      let_go = later;
+      drop = kDropAll;
+    }
   }
-  KeyPose released = Solve(frame, q0, kDropHolds);
-  released.iterations += pose.iterations;
-  released.released_holds = true;
-  return released.status == IkStatus::kConverged || released.residual_m < pose.residual_m ? released
-                                                                                          : pose;
+  let_go.iterations += pose.iterations;
+  let_go.released_holds = true;
+  if (let_go.status != IkStatus::kConverged && let_go.residual_m >= pose.residual_m) return pose;
+  drop_ = drop;
+  return let_go;
+}
+
+bool PoseSolver::Dropped(Drop drop, FingerRole role) {
+  return (drop >= kDropReleased && role == FingerRole::kReleased) ||
+         (drop >= kDropHolds && role == FingerRole::kHolding) ||
+         (drop >= kDropAll && role == FingerRole::kPreKeying);
 }
 
 KeyPose PoseSolver::Solve(const KeyFrame& frame, const JointVector& q0, Drop drop) {
   KeyPoseTargets targets;
   for (int f = 0; f < kNumFingers; ++f) {
     const FingerRole role = frame.fingers[f].role;
-    if (role != FingerRole::kFree && !(drop == kDropHolds && role == FingerRole::kHolding) &&
-        !(drop == kDropPreKeying && role == FingerRole::kPreKeying))
-      targets.p_KF[f] = frame.fingers[f].p_KF;
+    const bool dropped = Dropped(drop, role);
+    if (role != FingerRole::kFree && !dropped) targets.p_KF[f] = frame.fingers[f].p_KF;
   }
   KeyPose pose;
   pose.time_s = frame.time_s;
@@ -130,7 +192,8 @@ IkResult PoseSolver::Clear(KeyPoseTargets targets, IkResult result, double clear
     for (int f = 0; f < kNumFingers; ++f) {
       if (targets.p_KF[f]) continue;
       const Eigen::Vector3d& p = data_.p_KP[f];
-      const double floor = KeyTopBelow(keyboard_, p.x(), p.z(), slack_m) + clearance_m;
+      const double floor =
+          FloorBelow(keyboard_, p.x(), p.z(), slack_m, options_.front_margin_m) + clearance_m;
       if (p.y() >= floor - 1e-6) continue;
       // A bounded pad that slid over a higher key gets that key's floor.
       if (targets.y_KF_min[f] && *targets.y_KF_min[f] >= floor - 1e-6) continue;
@@ -151,13 +214,20 @@ IkResult PoseSolver::Clear(KeyPoseTargets targets, IkResult result, double clear
 
 IkResult PoseSolver::Ik(const KeyPoseTargets& targets, const JointVector& q0) {
   IkOptions ik = options_.ik;
-  if (in_between_)
+  if (in_between_) {
+    // An in-between frame corrects the interpolated pose it starts from as little as it can
+    // (the least-norm steps of A, or of B's weighted norm for B and D): the prior's pull toward
+    // q_b would snap it to whichever arm configuration the prior favours, a jump in time.
+    if (ik.method == IkMethod::kPrior) ik.method = IkMethod::kSimple;
+    if (ik.method == IkMethod::kWeightedPrior) ik.method = IkMethod::kWeighted;
     ik.step_tolerance_rad = std::max(ik.step_tolerance_rad, options_.in_between_step_tolerance_rad);
+  }
   IkResult result = SolveKeyPose(model_, targets, q0, ik, &ws_);
   // Newton from the previous pose can stall in a corner of the joint box (a joint on its limit
   // holding the arm in a worse configuration) short of a pose that is in reach; the rest pose
   // q_b is a second start before a frame is called out of reach.
-  if (result.status == IkStatus::kUnreachable && q0 != model_.q_b()) {
+  // Not for an in-between frame, which must stay continuous with the poses around it.
+  if (result.status == IkStatus::kUnreachable && q0 != model_.q_b() && !in_between_) {
     const IkResult rest = SolveKeyPose(model_, targets, model_.q_b(), ik, &ws_);
     if (rest.status == IkStatus::kConverged && rest.q.allFinite()) {
       const int iterations = result.iterations;
@@ -197,53 +267,108 @@ void PoseSolver::Accept(const KeyPose& pose) {
 double PoseSolver::WorstEntry(const KeyFrame& fa, const KeyPose& a, const KeyFrame& fb,
                               const KeyPose& b, double* t_worst) {
   double worst = 0;
-  const int n = options_.interval_checks;
+  auto record = [&](double depth, double s) {
+    if (depth <= worst) return;
+    worst = depth;
+    *t_worst = s;
+  };
+  // At least interval_checks points, and one every check_spacing_s: a pad can dip into a key
+  // and out again between two points far apart.
+  const int n = std::max(options_.interval_checks,
+                         static_cast<int>((fb.time_s - fa.time_s) / options_.check_spacing_s));
+  // The pads at the previous check point (a's pose first), for side entries.
+  ForwardKinematics(model_, a.q, &data_);
+  std::array<Eigen::Vector3d, kNumFingers> previous;
+  std::array<bool, kNumFingers> strike;  // fb strikes the finger's key without a pre-keying fa
+  for (int f = 0; f < kNumFingers; ++f) {
+    previous[f] = data_.p_KP[f];
+    const FingerTarget& ta = fa.fingers[f];
+    const FingerTarget& tb = fb.fingers[f];
+    strike[f] = tb.role == FingerRole::kKeying &&
+                !(ta.role == FingerRole::kPreKeying && ta.note == tb.note);
+  }
   for (int i = 1; i <= n; ++i) {
     const double s = static_cast<double>(i) / (n + 1);
     ForwardKinematics(model_, (1 - s) * a.q + s * b.q, &data_);
     for (int f = 0; f < kNumFingers; ++f) {
-      const Eigen::Vector3d& p = data_.p_KP[f];
+      const Eigen::Vector3d p = data_.p_KP[f];
+      const Eigen::Vector3d before = previous[f];
+      previous[f] = p;
       if (p.y() >= keyboard_.options().black_height_m) continue;
       // A pad held on its key in both frames must stay on it in between.
       const FingerTarget& ta = fa.fingers[f];
       if (ta.role != FingerRole::kFree && ta.note == fb.fingers[f].note &&
           ta.p_KF == fb.fingers[f].p_KF) {
-        const double drift = (p - ta.p_KF).norm() - options_.hold_tolerance_m;
-        if (drift > worst) {
-          worst = drift;
-          *t_worst = s;
-        }
+        record((p - ta.p_KF).norm() - options_.hold_tolerance_m, s);
         continue;
       }
-      const int pa = fa.fingers[f].role == FingerRole::kFree ? -1 : fa.fingers[f].pitch;
-      const int pb = fb.fingers[f].role == FingerRole::kFree ? -1 : fb.fingers[f].pitch;
+      // Entering the key it releases or the one it strikes is the finger's job; a released or
+      // waiting pad is above its key, and must not go back into it.
+      const int pa = PressedKey(keyboard_, fa.fingers[f]);
+      const int pb = PressedKey(keyboard_, fb.fingers[f]);
       for (const Key& key : keyboard_.keys()) {
-        if (key.pitch == pa || key.pitch == pb) continue;
         if (std::abs(key.centre_x - p.x()) > keyboard_.options().white_pitch_m) continue;
         if (p.y() >= key.top_y || !key.ContainsTop(p.x(), p.z())) continue;
-        const double depth = key.top_y - p.y();
-        if (depth > worst) {
-          worst = depth;
-          *t_worst = s;
+        // The keys it releases and strikes go no deeper than their pressed targets: the pad
+        // does not sink into the key bed on the way (a curved path in Cartesian space).
+        if (key.pitch == pa || key.pitch == pb) {
+          const double bottom = std::min(key.pitch == pa ? fa.fingers[f].p_KF.y() : INFINITY,
+                                         key.pitch == pb ? fb.fingers[f].p_KF.y() : INFINITY);
+          record(bottom - options_.ik.tolerance_m - p.y(), s);
         }
+        if (key.pitch == pa) continue;
+        // The struck key is entered from above: a pad that was beside it and below its top
+        // came in through its side (the front face of a black key), pressing it at once. And,
+        // unless the paper's pre-keying frame sets the approach, within the last strike_s
+        // before its onset: a key pressed earlier sounds early.
+        if (key.pitch == pb &&
+            (before.y() >= key.top_y || key.ContainsTop(before.x(), before.z())) &&
+            (!strike[f] || (1 - s) * (fb.time_s - fa.time_s) <= options_.strike_s))
+          continue;
+        record(key.top_y - p.y(), s);
       }
     }
   }
   return worst;
 }
 
-// The in-between frame at fraction s from fa to fb.
-KeyFrame Between(const KeyFrame& fa, const KeyFrame& fb, double s) {
+// The in-between frame at fraction s from fa to fb. A finger that stays put keeps its role; a
+// moving one travels the straight line between its two targets in x and z, lifted clear of
+// every key under it and of the keys at either end (clearance_m above the highest top within
+// slack_m sideways): the straight line from one pressed key to the next runs through the keys
+// between them, and a finger changing keys travels above them (it comes out of one key and down
+// into the next).
+KeyFrame Between(const Keyboard& keyboard, const KeyFrame& fa, const KeyFrame& fb, double s,
+                 double clearance_m, double slack_m, double front_margin_m, double strike_s) {
   KeyFrame f;
   f.time_s = (1 - s) * fa.time_s + s * fb.time_s;
   for (int i = 0; i < kNumFingers; ++i) {
     const FingerTarget& a = fa.fingers[i];
     const FingerTarget& b = fb.fingers[i];
     if (a.role == FingerRole::kFree || b.role == FingerRole::kFree) continue;
-    // A finger that stays put keeps its role; a moving one travels the straight line.
     const bool same = a.note == b.note && a.p_KF == b.p_KF;
-    f.fingers[i] = {same ? b.role : FingerRole::kTransit, b.pitch, b.note,
-                    (1 - s) * a.p_KF + s * b.p_KF};
+    // Down onto its key (pre-keying to keying) or up from it (releasing): a line over its key.
+    // (An in-between target carries the note it travels to, wherever it is.)
+    const bool own = a.note == b.note && Keyboard::HasKey(b.pitch) &&
+                     keyboard.key(b.pitch).ContainsTop(a.p_KF.x(), a.p_KF.z());
+    // Exactly b's target when staying: (1 − s) a + s a is not a in floating point.
+    Eigen::Vector3d p = same ? b.p_KF : Eigen::Vector3d((1 - s) * a.p_KF + s * b.p_KF);
+    // A strike without pre-keying stays above the keys until strike_s before its onset.
+    const bool early_strike = b.role == FingerRole::kKeying &&
+                              !(a.role == FingerRole::kPreKeying && a.note == b.note) &&
+                              fb.time_s - f.time_s > strike_s;
+    if (!own || early_strike) {
+      // Over the higher of the two keys too, so that it comes down onto a black key from above.
+      double floor = FloorBelow(keyboard, p.x(), p.z(), slack_m, front_margin_m);
+      for (int pitch : {a.pitch, b.pitch})
+        if (Keyboard::HasKey(pitch)) floor = std::max(floor, keyboard.key(pitch).top_y);
+      p.y() = std::max(p.y(), floor + clearance_m);
+    }
+    // On the way down from a pre-keying frame it is still the paper's approach.
+    const FingerRole role = same                                      ? b.role
+                            : own && a.role == FingerRole::kPreKeying ? FingerRole::kPreKeying
+                                                                      : FingerRole::kTransit;
+    f.fingers[i] = {role, b.pitch, b.note, p};
   }
   return f;
 }
@@ -257,10 +382,12 @@ void PoseSolver::Refine(const KeyFrame& fa, const KeyPose& a, const KeyFrame& fb
   // Solve the in-between frame from the interpolated pose there (not too near either end, so
   // that the intervals shrink geometrically).
   s = std::clamp(s, 0.25, 0.75);
-  const KeyFrame mid = Between(fa, fb, s);
+  KeyFrame mid = Between(keyboard_, fa, fb, s, options_.clearance_m, options_.clearance_slack_m,
+                         options_.front_margin_m, options_.strike_s);
   in_between_ = true;
   KeyPose pose = Solve(mid, JointVector((1 - s) * a.q + s * b.q));
   in_between_ = false;
+  FreeDropped(&mid);
   Refine(fa, a, mid, pose, depth + 1, frames, poses);
   Accept(pose);
   frames->push_back(mid);
@@ -279,8 +406,20 @@ std::vector<KeyPose> SolveKeyPoses(const ArmModel& model, const Keyboard& keyboa
   std::vector<KeyFrame> out;
   poses.reserve(frames->size());
   out.reserve(frames->size());
-  for (const KeyFrame& frame : *frames) {
+  // Per finger, the note whose held key it let go: it does not take that key again.
+  std::array<int, kNumFingers> let_go;
+  let_go.fill(-1);
+  for (KeyFrame frame : *frames) {
+    for (int f = 0; f < kNumFingers; ++f) {
+      FingerTarget& target = frame.fingers[f];
+      if (target.note >= 0 && target.note == let_go[f] &&
+          (target.role == FingerRole::kHolding || target.role == FingerRole::kReleased))
+        target = FingerTarget{};
+    }
     const KeyPose pose = solver.Solve(frame, poses.empty() ? q_start : poses.back().q);
+    const std::array<int, kNumFingers> dropped = solver.FreeDropped(&frame);
+    for (int f = 0; f < kNumFingers; ++f)
+      if (dropped[f] >= 0) let_go[f] = dropped[f];
     if (!poses.empty()) {
       const KeyFrame a_frame = out.back();
       const KeyPose a_pose = poses.back();

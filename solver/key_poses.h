@@ -12,27 +12,40 @@
 namespace ph::solver {
 
 struct KeyPoseOptions {
-  IkOptions ik;
+  // A struck key counts as at the bottom from 99.5 % of its dip (MetricsOptions::bottom_fraction,
+  // 0.05 mm of a white key's 10 mm): the pads reach their targets well within that, so that a
+  // key is not still going down while held.
+  IkOptions ik{.tolerance_m = 0.01e-3};
   // Free fingertip pads (no target at the frame) must stay this far above the key tops below
-  // them (within clearance_slack_m sideways), m. An active set: solve, pin every free pad found
-  // lower than key top + clearance_m to its (x, z) at exactly that height, re-solve from there,
-  // up to max_clearance_passes times. Where that point is out of reach (a stretch), the pose is
-  // solved again from the free one with only the pads' heights bounded (IK height-only
+  // them (within clearance_slack_m sideways; FloorBelow), m. An active set: solve, pin every free
+  // pad found lower than key top + clearance_m to its (x, z) at exactly that height, re-solve from
+  // there, up to max_clearance_passes times. Where that point is out of reach (a stretch), the pose
+  // is solved again from the free one with only the pads' heights bounded (IK height-only
   // inequalities, x and z free) before anything is let go.
   double clearance_m = 0.004;
   double clearance_slack_m = 0.008;
+  double front_margin_m = 0.03;  // the floor reaches this far in front of the keys (FloorBelow)
   int max_clearance_passes = 4;
   // Between two key poses the interpolated pads are checked at interval_checks interior
-  // points; where a pad enters a key that neither frame targets with that finger, an
-  // in-between frame is inserted there (fingers with targets in both frames on the straight
-  // line between them, the others free and kept clear as above), up to max_insertions deep;
-  // likewise where a pad with the same target in both frames (a held key) strays from it by
-  // more than hold_tolerance_m.
+  // points (more in long intervals, check_spacing_s apart); an in-between frame is inserted
+  // where a pad enters a key that neither frame presses with that finger, enters the key it
+  // strikes through its side, sinks below a pressed target, or (a held key, the same target in
+  // both frames) strays from it by more than hold_tolerance_m; up to max_insertions deep. In it,
+  // a finger changing keys travels the straight line in x and z lifted clearance_m above the keys
+  // under it and at either end, one going down onto or up from its own key keeps the straight
+  // line, one holding stays, the others are free and kept clear as above. It is solved from the
+  // interpolated pose by the least change (method A, or B's weighted norm for B and D; no prior
+  // pull, no retry from q_b), so that it stays on the path between its neighbours.
   int interval_checks = 7;
+  double check_spacing_s = 0.008;  // and at least one check point this often
   double hold_tolerance_m = 0.0005;
   int max_insertions = 10;
-  // In-between frames only guard the path: their prior (null-space) iterations stop at this
-  // step, rad (IkOptions::step_tolerance_rad for the key frames themselves).
+  // A key struck without a pre-keying frame before it (group a) goes down within the last
+  // strike_s before its onset (a pianist's key descent takes 10–30 ms): where the interpolated
+  // pad enters it earlier, an in-between frame is inserted, with that finger kept clear above.
+  double strike_s = 0.020;
+  // In-between frames only guard the path: their iterations stop at this step, rad
+  // (IkOptions::step_tolerance_rad for the key frames themselves).
   double in_between_step_tolerance_rad = 1e-3;
 };
 
@@ -51,9 +64,17 @@ struct KeyPose {
 // 1 mm), or −inf when no key is there. m.
 double KeyTopBelow(const Keyboard& keyboard, double x, double z, double slack_m = 0.002);
 
-// Solves every frame in order, each from the previous pose (the first from q_start), and
-// inserts the in-between frames of KeyPoseOptions into `frames` (poses and frames stay one to
-// one). An unreachable frame is a value: its pose is the IK's best, and a warning names it.
+// What a pad at (x, z) of K must stay above: KeyTopBelow, and in front of the keys (0 < z ≤
+// front_margin_m, over the keyboard's width) the white tops' height, where the key slip and the
+// front rail are. m.
+double FloorBelow(const Keyboard& keyboard, double x, double z, double slack_m,
+                  double front_margin_m);
+
+// Solves every frame in order, each from the previous pose (the first from q_start; a key frame
+// that does not converge from it is retried from q_b), and inserts the in-between frames of
+// KeyPoseOptions into `frames` (poses and frames stay one to one). A frame out of reach is
+// retried with its released fingers free, then its held keys let go, then its pre-keying fingers
+// free too. An unreachable frame is a value: its pose is the IK's best, and a warning names it.
 std::vector<KeyPose> SolveKeyPoses(const ArmModel& model, const Keyboard& keyboard,
                                    std::vector<KeyFrame>* frames, const JointVector& q_start,
                                    const KeyPoseOptions& options,

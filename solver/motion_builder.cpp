@@ -1,6 +1,9 @@
 // Runs the key-frame planner and the key-pose IK for each hand and assembles the Motion.
 #include "solver/motion_builder.h"
 
+#include <algorithm>
+#include <cmath>
+
 #include "core/check.h"
 
 namespace ph::solver {
@@ -21,6 +24,24 @@ ArmTrack Track(const std::vector<KeyPose>& poses) {
 }
 
 }  // namespace
+
+ArmModelOptions PlacedArmOptions(const ArmModelOptions& arm, Side side,
+                                 const std::vector<scores::Note>& notes, const Keyboard& keyboard,
+                                 const ShoulderShiftOptions& shift) {
+  const scores::Hand hand = side == Side::kLeft ? scores::Hand::kLeft : scores::Hand::kRight;
+  double lowest = INFINITY, highest = -INFINITY;
+  for (const scores::Note& n : notes) {
+    if (n.hand != hand || !Keyboard::HasKey(n.pitch)) continue;
+    lowest = std::min(lowest, keyboard.key(n.pitch).centre_x);
+    highest = std::max(highest, keyboard.key(n.pitch).centre_x);
+  }
+  ArmModelOptions placed = arm;
+  if (lowest > highest) return placed;
+  const double x = ShoulderPosition(arm.placement, arm.stature_m, side).x();
+  // The left arm is mirrored through centre_x_m: moving that plane moves this shoulder alike.
+  placed.placement.centre_x_m += ShoulderShiftX(x, lowest, highest, side, shift);
+  return placed;
+}
 
 BuiltMotion BuildMotion(const scores::Performance& performance, const ArmModel& left,
                         const ArmModel& right, const Keyboard& keyboard,

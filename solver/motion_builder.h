@@ -26,6 +26,13 @@ struct BuiltMotion {
   std::array<std::vector<KeyPose>, 2> poses;
 };
 
+// `arm` with `side`'s shoulder placed for the notes that side's hand plays
+// (ShoulderShiftX over the centres of its keys; shoulder_placement.h), for the whole piece: the
+// model to build that arm with, for BuildMotion and for everything that replays its motion.
+ArmModelOptions PlacedArmOptions(const ArmModelOptions& arm, Side side,
+                                 const std::vector<scores::Note>& notes, const Keyboard& keyboard,
+                                 const ShoulderShiftOptions& shift = {});
+
 // Plans and solves both hands of `performance` (every note needs a finger: AssignFingering
 // first). Each arm starts from its rest pose q_b, settled above the keys before the first key
 // frame; an arm without notes stays there. Warnings (unplayable notes, unreachable poses) go to

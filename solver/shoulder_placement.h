@@ -25,4 +25,24 @@ struct ShoulderPlacementOptions {
 Eigen::Vector3d ShoulderPosition(const ShoulderPlacementOptions& options, double stature_m,
                                  Side side);
 
+// A seated pianist leans and shifts the trunk toward a hand's far keys (an extension of the
+// paper, whose shoulders are fixed): a hand whose keys lie farther sideways from its shoulder than
+// these reaches moves its shoulder along x by the excess, for the whole piece (the shoulder stays
+// fixed while it plays), at most max_shift_m. Measured along x in K, m.
+struct ShoulderShiftOptions {
+  // Toward the body's midline and past it (the left hand in the treble): the arm crosses the
+  // body, the shoulder's adduction limits it.
+  double cross_reach_m = 0.36;
+  // Away from the midline (abduction, the elbow out): farther.
+  double outward_reach_m = 0.50;
+  double max_shift_m = 0.10;
+};
+
+// The shift along x of K (m, toward the treble positive) of `side`'s shoulder, at x
+// `shoulder_x_m`, for a hand that plays keys whose centres span [lowest_x_m, highest_x_m]: toward
+// the keys beyond their reach as far as those at the other end stay within theirs; 0 when both
+// ends are within reach or both beyond.
+double ShoulderShiftX(double shoulder_x_m, double lowest_x_m, double highest_x_m, Side side,
+                      const ShoulderShiftOptions& options = {});
+
 }  // namespace ph::solver

@@ -1,6 +1,6 @@
 # Notes to motion: key frames, key poses, Motion, key depression and metrics.
 ph_add_test(solver_motion_test motion_test.cpp LIBS ph_solver ph_scores)
-# The eight patterns on two bundled scores: about 6 s in a release build.
+# The eight patterns on four bundled scores: about 4 s in a release build.
 ph_add_test(solver_motion_library_test motion_library_test.cpp LIBS ph_solver ph_scores LABELS slow)
 
 if(PH_BENCHMARKS)

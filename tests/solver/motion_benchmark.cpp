@@ -50,7 +50,6 @@ double SampleAll(const Motion& motion, const ArmModel& left, const ArmModel& rig
 void Pipeline(benchmark::State& state, IkMethod method, bool pre_keying) {
   ph::scores::Performance stripped;
   if (!LoadCorpus(state, &stripped)) return;
-  const ArmModel left(ArmModelOptions{}, Side::kLeft), right(ArmModelOptions{}, Side::kRight);
   MotionOptions o;
   o.key_poses.ik.method = method;
   o.key_frames.pre_keying = pre_keying;
@@ -58,6 +57,9 @@ void Pipeline(benchmark::State& state, IkMethod method, bool pre_keying) {
   for (auto _ : state) {
     ph::scores::Performance p = stripped;
     AssignFingering(p);
+    const ArmModel left(PlacedArmOptions({}, Side::kLeft, p.notes, DefaultKeyboard()), Side::kLeft);
+    const ArmModel right(PlacedArmOptions({}, Side::kRight, p.notes, DefaultKeyboard()),
+                         Side::kRight);
     const BuiltMotion built = BuildMotion(p, left, right, DefaultKeyboard(), o);
     benchmark::DoNotOptimize(SampleAll(built.motion, left, right, 60));
     poses = built.poses[0].size() + built.poses[1].size();

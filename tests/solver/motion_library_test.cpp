@@ -1,8 +1,8 @@
-// The eight patterns of the paper (A–D × a/b) on the bundled Für Elise and K. 545 excerpts:
-// the motion plays the notes (solver/motion_metrics.h).
+// The eight patterns of the paper (A–D × a/b) on the bundled Für Elise and K. 545 excerpts, the
+// chord progression and the thumb-under scale: the motion plays the notes
+// (solver/motion_metrics.h).
 #include <gtest/gtest.h>
 
-#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -37,7 +37,9 @@ TEST_P(LibraryMotionTest, PlaysTheNotes) {
   scores::Performance p =
       scores::ReadPerformance(testing::SourceDir() / "scores/library" / c.score);
   AssignFingering(p);
-  const ArmModel left(ArmModelOptions{}, Side::kLeft), right(ArmModelOptions{}, Side::kRight);
+  const ArmModel left(PlacedArmOptions({}, Side::kLeft, p.notes, DefaultKeyboard()), Side::kLeft);
+  const ArmModel right(PlacedArmOptions({}, Side::kRight, p.notes, DefaultKeyboard()),
+                       Side::kRight);
   MotionOptions o;
   o.key_poses.ik.method = c.method;
   o.key_frames.pre_keying = c.pre_keying;
@@ -50,21 +52,20 @@ TEST_P(LibraryMotionTest, PlaysTheNotes) {
       c.score, ToString(c.method).c_str(), c.pre_keying ? 'b' : 'a', m.f1, m.precision, m.recall,
       1e3 * m.max_abs_onset_error_s, m.missed_notes, m.false_presses, m.limit_violations,
       m.mean_prior_energy, m.unreachable_poses, m.key_poses);
-  // The issue asks for F1 ≥ 0.99, no false presses and onsets within 1 ms on every pattern;
-  // these are the levels reached so far (see the report): the out-of-reach stretches and the
-  // left hand's crossing in Für Elise cost the rest.
+  // The issue asks for F1 ≥ 0.99, no false presses, no limit violations and onsets within 1 ms
+  // on every pattern. Reached: all but a few frames of false presses and a few notes a little
+  // over 1 ms (see the report).
   EXPECT_EQ(m.limit_violations, 0);
-  EXPECT_GE(m.f1, 0.964);
-  EXPECT_LE(m.missed_notes, 2);
-  EXPECT_LE(m.false_presses, 105);
-  // Most notes reach the bottom within 1 ms of their onset (group a approaches slowly and its
-  // "bottom" moment is less sharp).
-  std::vector<double> errors;
+  EXPECT_GE(m.f1, 0.995);
+  EXPECT_EQ(m.missed_notes, 0);
+  EXPECT_EQ(m.unreachable_poses, 0);
+  EXPECT_LE(m.false_presses, 2);
+  ASSERT_FALSE(m.onset_errors.empty());
+  int late_or_early = 0;
   for (const MotionMetrics::NoteTiming& n : m.onset_errors)
-    errors.push_back(std::abs(n.error_s));
-  ASSERT_FALSE(errors.empty());
-  std::nth_element(errors.begin(), errors.begin() + errors.size() / 2, errors.end());
-  EXPECT_LT(errors[errors.size() / 2], 1e-3);
+    late_or_early += std::abs(n.error_s) >= 1e-3;
+  EXPECT_LE(late_or_early, 2);
+  EXPECT_LT(m.max_abs_onset_error_s, 2.5e-3);
   EXPECT_TRUE(std::isfinite(m.mean_squared_jerk) && std::isfinite(m.max_prior_energy));
 }
 
@@ -85,7 +86,23 @@ INSTANTIATE_TEST_SUITE_P(
                       PatternCase{"k545_opening.musicxml", IkMethod::kPrior, false},
                       PatternCase{"k545_opening.musicxml", IkMethod::kPrior, true},
                       PatternCase{"k545_opening.musicxml", IkMethod::kWeightedPrior, false},
-                      PatternCase{"k545_opening.musicxml", IkMethod::kWeightedPrior, true}),
+                      PatternCase{"k545_opening.musicxml", IkMethod::kWeightedPrior, true},
+                      PatternCase{"chord_progression.musicxml", IkMethod::kSimple, false},
+                      PatternCase{"chord_progression.musicxml", IkMethod::kSimple, true},
+                      PatternCase{"chord_progression.musicxml", IkMethod::kWeighted, false},
+                      PatternCase{"chord_progression.musicxml", IkMethod::kWeighted, true},
+                      PatternCase{"chord_progression.musicxml", IkMethod::kPrior, false},
+                      PatternCase{"chord_progression.musicxml", IkMethod::kPrior, true},
+                      PatternCase{"chord_progression.musicxml", IkMethod::kWeightedPrior, false},
+                      PatternCase{"chord_progression.musicxml", IkMethod::kWeightedPrior, true},
+                      PatternCase{"thumb_under.musicxml", IkMethod::kSimple, false},
+                      PatternCase{"thumb_under.musicxml", IkMethod::kSimple, true},
+                      PatternCase{"thumb_under.musicxml", IkMethod::kWeighted, false},
+                      PatternCase{"thumb_under.musicxml", IkMethod::kWeighted, true},
+                      PatternCase{"thumb_under.musicxml", IkMethod::kPrior, false},
+                      PatternCase{"thumb_under.musicxml", IkMethod::kPrior, true},
+                      PatternCase{"thumb_under.musicxml", IkMethod::kWeightedPrior, false},
+                      PatternCase{"thumb_under.musicxml", IkMethod::kWeightedPrior, true}),
     PatternName);
 
 }  // namespace

@@ -81,11 +81,26 @@ TEST(KeyFramesTest, HeldFingerStaysAndDensePreKeyingMovesBetween) {
     }
   }
   EXPECT_EQ(At(frames, 0.2, 2).role, FingerRole::kPreKeying);
-  // 0.54 − 0.1 = 0.44 is before finger 2's release at 0.5: the middle of 0.5 and 0.54.
-  EXPECT_EQ(At(frames, 0.52, 2).role, FingerRole::kPreKeying);
-  EXPECT_EQ(At(frames, 0.52, 2).pitch, 64);
-  EXPECT_EQ(At(frames, 0.5, 2).role, FingerRole::kHolding);
-  EXPECT_EQ(At(frames, 0.5, 2).pitch, 62);
+  // Finger 2 goes on to E4 40 ms after its release: it lets D4 go finger_transfer_s = 50 ms
+  // before that onset, at 0.49.
+  EXPECT_NEAR(PlayedReleases(p, KeyFrameOptions{})[1], 0.49, 1e-12);
+  EXPECT_EQ(At(frames, 0.49, 2).role, FingerRole::kHolding);
+  EXPECT_EQ(At(frames, 0.49, 2).pitch, 62);
+  // 0.54 − 0.1 = 0.44 is before that release: the middle of 0.49 and 0.54.
+  EXPECT_EQ(At(frames, 0.515, 2).role, FingerRole::kPreKeying);
+  EXPECT_EQ(At(frames, 0.515, 2).pitch, 64);
+}
+
+TEST(KeyFramesTest, PreKeyingNeverInTheFirstHalfOfADenseInterval) {
+  scores::Performance p;
+  // 2 then 3, 120 ms apart: onset − 0.1 = 0.12 would leave the hand 20 ms to get there.
+  p.notes = {MakeNote(60, 0.0, 0.12, 2), MakeNote(62, 0.12, 0.3, 3)};
+  const std::vector<KeyFrame> frames =
+      PlanKeyFrames(p, Hand::kRight, DefaultKeyboard(), KeyFrameOptions{});
+  EXPECT_EQ(At(frames, 0.06, 3).role, FingerRole::kPreKeying);
+  EXPECT_EQ(At(frames, 0.06, 2).role, FingerRole::kHolding);
+  for (const KeyFrame& f : frames)
+    EXPECT_FALSE(f.time_s > 0.0 && f.time_s < 0.06 - 1e-9) << f.time_s;
 }
 
 TEST(KeyDepressionTest, InvertsPressedPoint) {
@@ -193,6 +208,66 @@ TEST(MotionMetricsTest, OneNotePlayedExactly) {
   EXPECT_LT(m.max_abs_onset_error_s, 1e-3);
   EXPECT_EQ(m.unreachable_poses, 0);
   EXPECT_LT(m.max_ik_residual_m, IkOptions{}.tolerance_m);
+}
+
+TEST(ShoulderPlacementTest, ShiftsTowardKeysOutOfReach) {
+  const ShoulderShiftOptions o;  // cross 0.36 m, outward 0.50 m, at most 0.10 m
+  // A left shoulder at 0.35 m playing up to 0.76 m (E5): 0.05 m toward the treble.
+  EXPECT_NEAR(ShoulderShiftX(0.35, 0.27, 0.76, Side::kLeft, o), 0.05, 1e-12);
+  // The right arm mirrored: keys down to 0.40 m from a shoulder at 0.80 m.
+  EXPECT_NEAR(ShoulderShiftX(0.80, 0.40, 0.90, Side::kRight, o), -0.04, 1e-12);
+  EXPECT_EQ(ShoulderShiftX(0.35, 0.20, 0.70, Side::kLeft, o), 0.0);            // all within reach
+  EXPECT_NEAR(ShoulderShiftX(0.35, 0.30, 1.00, Side::kLeft, o), 0.10, 1e-12);  // capped
+  // The low keys limit it: 0.35 − 0.50 = −0.15 m must stay within 0.50 m of the shoulder.
+  EXPECT_NEAR(ShoulderShiftX(0.35, -0.12, 0.76, Side::kLeft, o), 0.03, 1e-12);
+  // Keys beyond the outward reach alone: away from the midline.
+  EXPECT_NEAR(ShoulderShiftX(0.80, 0.60, 1.32, Side::kRight, o), 0.02, 1e-12);
+}
+
+TEST(ShoulderPlacementTest, PlacedArmMovesOnlyItsShoulder) {
+  scores::Performance p;
+  p.notes = {MakeNote(40, 0.0, 0.5, 5, Hand::kLeft), MakeNote(76, 0.5, 1.0, 1, Hand::kLeft),
+             MakeNote(72, 0.0, 1.0, 1)};
+  const Keyboard& kb = DefaultKeyboard();
+  const ArmModel base_left(ArmModelOptions{}, Side::kLeft);
+  const ArmModel left(PlacedArmOptions({}, Side::kLeft, p.notes, kb), Side::kLeft);
+  const ArmModel right(PlacedArmOptions({}, Side::kRight, p.notes, kb), Side::kRight);
+  const double shift =
+      ShoulderShiftX(base_left.p_KS().x(), kb.key(40).centre_x, kb.key(76).centre_x, Side::kLeft);
+  EXPECT_GT(shift, 0.0);
+  EXPECT_NEAR((left.p_KS() - base_left.p_KS() - Eigen::Vector3d(shift, 0, 0)).norm(), 0, 1e-12);
+  EXPECT_NEAR((right.p_KS() - ArmModel(ArmModelOptions{}, Side::kRight).p_KS()).norm(), 0, 1e-12);
+}
+
+TEST(KeyPosesTest, FloorReachesInFrontOfTheKeys) {
+  const Keyboard& kb = DefaultKeyboard();
+  EXPECT_EQ(FloorBelow(kb, 0.55, -0.02, 0.0, 0.03), 0.0);       // on C4
+  EXPECT_EQ(FloorBelow(kb, 0.55, 0.01, 0.0, 0.03), 0.0);        // over the key slip
+  EXPECT_EQ(FloorBelow(kb, 0.55, 0.05, 0.0, 0.03), -INFINITY);  // in front of it
+  EXPECT_EQ(FloorBelow(kb, kb.key(61).centre_x, -0.08, 0.0, 0.03), kb.key(61).top_y);  // C#4
+}
+
+// One finger plays C4, E4, G4 legato (group a: no pre-keying): it travels over D4 and F4, and
+// every key goes down within a millisecond of its onset.
+TEST(MotionMetricsTest, OneFingerLegatoLineTravelsAboveTheKeys) {
+  scores::Performance p;
+  p.notes = {MakeNote(60, 0.5, 1.0, 2), MakeNote(64, 1.0, 1.5, 2), MakeNote(67, 1.5, 2.0, 2)};
+  const ArmModel left(ArmModelOptions{}, Side::kLeft), right(ArmModelOptions{}, Side::kRight);
+  for (IkMethod method : {IkMethod::kSimple, IkMethod::kWeightedPrior}) {
+    MotionOptions o;
+    o.key_frames.pre_keying = false;
+    o.key_poses.ik.method = method;
+    const BuiltMotion built = BuildMotion(p, left, right, DefaultKeyboard(), o);
+    const MotionMetrics m =
+        ComputeMotionMetrics(built.motion, p.notes, left, right, DefaultKeyboard());
+    EXPECT_EQ(m.false_presses, 0) << ToString(method);
+    EXPECT_EQ(m.missed_notes, 0) << ToString(method);
+    EXPECT_LT(m.max_abs_onset_error_s, 1e-3) << ToString(method);
+    // Each key rises 50 ms early, 30 ms of it scored: 2 × 30 ms of 1.5 s pressed, F1 ≈ 0.98.
+    EXPECT_GE(m.f1, 0.98) << ToString(method);
+    // The finger lets each key go finger_transfer_s before the next onset.
+    EXPECT_NEAR(PlayedReleases(p, o.key_frames)[0], 1.0 - o.key_frames.finger_transfer_s, 1e-12);
+  }
 }
 
 TEST(MotionMetricsTest, ArmsAtRestPlayNothing) {
