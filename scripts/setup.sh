@@ -17,6 +17,13 @@ packages=(
   ffmpeg fluidsynth fluid-soundfont-gm musescore3
   # the font of the labels of `pianohands thurstone --png` (OIIO's render_text)
   fonts-dejavu-core
+  # Blender's Filmic OpenColorIO config, the PNGs' default display transform (raytrace/display.h)
+  blender-data
+  # render.json read by scripts/make_movie.sh; a single-node Slurm for scripts/slurm_render.sh's test
+  jq slurm-wlm munge
+  # the glTF export's tests: Khronos glTF validator (npm, below) and a headless Blender import
+  # (its glTF importer needs numpy, which Blender only recommends)
+  nodejs blender python3-numpy
 )
 
 sudo_cmd=()
@@ -31,10 +38,20 @@ done
 
 if [ ${#missing[@]} -eq 0 ]; then
   echo "setup: all ${#packages[@]} packages present"
-  exit 0
+else
+  echo "setup: installing ${#missing[@]} packages: ${missing[*]}"
+  export DEBIAN_FRONTEND=noninteractive
+  "${sudo_cmd[@]}" apt-get update -q
+  "${sudo_cmd[@]}" apt-get install -y -q --no-install-recommends "${missing[@]}"
 fi
 
-echo "setup: installing ${#missing[@]} packages: ${missing[*]}"
-export DEBIAN_FRONTEND=noninteractive
-"${sudo_cmd[@]}" apt-get update -q
-"${sudo_cmd[@]}" apt-get install -y -q --no-install-recommends "${missing[@]}"
+# The Khronos glTF validator for tests/scene/gltf_validate.js, from the npm registry. Debian's
+# nodejs needs its separate npm package; NodeSource's nodejs (on some images) brings npm itself,
+# and Debian's npm would conflict with it, so npm is installed only when the command is missing.
+if ! command -v npm >/dev/null; then
+  "${sudo_cmd[@]}" apt-get update -q
+  "${sudo_cmd[@]}" apt-get install -y -q --no-install-recommends npm
+fi
+if [ ! -d "$(npm root -g)/gltf-validator" ]; then
+  "${sudo_cmd[@]}" npm install -g gltf-validator@2.0.0-dev.3.10
+fi

@@ -1,0 +1,193 @@
+// The look of a frame: materials, piano dimensions, studio lights and camera presets, as plain
+// options structs that config/scene_config.cpp fills from TOML (config/scene/default.toml).
+#pragma once
+
+#include <string>
+
+#include "raytrace/material.h"
+#include "raytrace/vec.h"
+
+namespace ph::scene {
+
+// A procedural or image texture for a material's base colour, described by value so that it
+// can be read from and written to TOML (raytrace textures are opaque).
+struct TextureSpec {
+  enum class Kind { kNone, kNoise, kWood, kImage };
+  Kind kind = Kind::kNone;
+  raytrace::Color a{0.8f, 0.8f, 0.8f};  // noise: one end; wood: the early (light) wood
+  raytrace::Color b{0.6f, 0.6f, 0.6f};  // noise: the other end; wood: the late (dark) wood
+  float frequency_per_m = 300;          // noise feature frequency, 1/m
+  int octaves = 3;                      // noise octaves
+  raytrace::Vec3 center{0, 0, 0};       // wood: a point on the ring axis (along x), W, m
+  float ring_spacing_m = 0.002f;        // wood: distance between rings, m
+  std::string path;                     // image: the file (8-bit files are sRGB)
+};
+
+// A material by value: what raytrace::MaterialParams holds, with the texture as a TextureSpec.
+// Colours linear Rec.709 in [0, 1]; emission W/(m²·sr).
+struct MaterialSpec {
+  std::string name;
+  raytrace::MaterialKind kind = raytrace::MaterialKind::kDiffuse;
+  raytrace::Color base_color{0.8f, 0.8f, 0.8f};  // used when texture.kind is kNone
+  TextureSpec texture;
+  float roughness = 0.5f;  // perceptual, 0..1
+  float ior = 1.5f;
+  raytrace::Color emission{0, 0, 0};
+
+  // The path tracer's parameters (MakeMaterialParams), so that a spec passes where
+  // raytrace::Material wants MaterialParams.
+  operator raytrace::MaterialParams() const;  // NOLINT(google-explicit-constructor)
+};
+
+// The path tracer's parameters (with the texture built); throws ph::Error for an unreadable
+// image texture. Parameter ranges are checked by raytrace::Material.
+raytrace::MaterialParams MakeMaterialParams(const MaterialSpec& spec);
+
+// The presets of the piano and the player, after raytrace/material.h's.
+MaterialSpec IvorySpec();    // white keys: a smooth coat over a warm, faintly mottled white
+MaterialSpec EbonySpec();    // black keys: a satin coat over dark grained wood
+MaterialSpec LacquerSpec();  // case, fallboard, name board, cheek blocks, key slip
+MaterialSpec FeltSpec();     // the red strip at the back of the keys
+MaterialSpec KeyBedSpec();   // the dark wood seen through the gaps between keys
+MaterialSpec SkinSpec();     // the hands' and forearms' skin slot
+MaterialSpec NailSpec();     // fingernails
+MaterialSpec SleeveSpec();   // the shirt sleeve and cuff
+MaterialSpec FloorSpec();    // the studio floor
+
+// The piano's case and key shapes around solver::Keyboard's layout, all in frame K (m; y up,
+// the white key tops at y = 0, the front edge of the keys at z = 0, the hinge at z = −0.15).
+struct PianoOptions {
+  // Rounded top edges of the keys (a quarter-circle fillet), radius m, and its segments.
+  double white_bevel_m = 0.001;
+  double black_bevel_m = 0.0015;
+  int bevel_segments = 4;
+  // A black key's top starts this far behind its base's front end: the sloped front face.
+  double black_front_slope_m = 0.003;
+  // The key bed under the keys: the gap below the key bottoms and its thickness.
+  double key_bed_gap_m = 0.002;
+  double key_bed_thickness_m = 0.030;
+  // The key slip: the rail in front of the keys. Its top y (below the white tops), its height
+  // downward, its depth along z and the gap between it and the key fronts.
+  double key_slip_top_m = -0.011;
+  double key_slip_height_m = 0.045;
+  double key_slip_depth_m = 0.018;
+  double key_slip_gap_m = 0.0015;
+  // Cheek blocks at both ends: width along x, top above the white tops, gap to the end keys,
+  // and the fillet radius of their edges.
+  double cheek_width_m = 0.065;
+  double cheek_height_m = 0.032;
+  double cheek_gap_m = 0.002;
+  double cheek_bevel_m = 0.004;
+  // The felt strip behind the keys: gap behind the hinge line, thickness (z), top above the
+  // white tops.
+  double felt_gap_m = 0.0005;
+  double felt_thickness_m = 0.005;
+  double felt_height_m = 0.014;
+  // The name board behind the felt (vertical) and the fallboard above and behind it, leaning
+  // back by fallboard_tilt_deg; heights above the white tops.
+  double name_board_height_m = 0.060;
+  double name_board_thickness_m = 0.022;
+  double fallboard_height_m = 0.150;
+  double fallboard_thickness_m = 0.018;
+  double fallboard_tilt_deg = 10;
+  // The case behind the fallboard: depth along −z and top above the white tops.
+  double case_depth_m = 0.60;
+  double case_height_m = 0.055;
+  double case_bevel_m = 0.006;
+
+  MaterialSpec ivory = IvorySpec();
+  MaterialSpec ebony = EbonySpec();
+  MaterialSpec lacquer = LacquerSpec();
+  MaterialSpec felt = FeltSpec();
+  MaterialSpec key_bed = KeyBedSpec();
+};
+
+// A rectangular softbox: centre and the point it aims at, both in K relative to the keyboard
+// centre (the middle of the 88 keys' top at half the white-key length), m; width along the
+// horizontal edge and height, m; radiance W/(m²·sr).
+struct SoftboxOptions {
+  bool enabled = true;
+  raytrace::Vec3 centre_m{0, 1, 0.5f};
+  raytrace::Vec3 aim_m{0, 0, 0};
+  float width_m = 0.6f;
+  float height_m = 0.6f;
+  raytrace::Color radiance{10, 10, 10};
+};
+
+// The light arriving from everywhere else: a map when `map` names one (equirectangular EXR or
+// HDR, scaled), else a gradient from `ground` below the horizon to `zenith` above.
+struct EnvironmentOptions {
+  std::string map;
+  float scale = 1;
+  raytrace::Color zenith{0.02f, 0.02f, 0.025f};
+  raytrace::Color horizon{0.012f, 0.012f, 0.014f};
+  raytrace::Color ground{0.004f, 0.004f, 0.004f};
+};
+
+// The studio: three softboxes, the environment, a floor and the display exposure the rig is
+// lit for.
+struct StudioOptions {
+  SoftboxOptions key{true, {0.30f, 1.80f, 0.60f}, {0.05f, 0, 0}, 1.2f, 0.9f, {10, 9.6f, 9}};
+  SoftboxOptions fill{true, {-0.50f, 0.45f, 1.30f}, {0, 0, 0}, 1.4f, 0.8f, {1.5f, 1.6f, 1.9f}};
+  SoftboxOptions rim{true, {0.20f, 0.75f, -0.90f}, {0, 0.05f, 0}, 1.4f, 0.35f, {6, 6, 6.4f}};
+  EnvironmentOptions environment;
+  bool floor_enabled = true;
+  double floor_y_m = -0.74;  // the floor under the white tops (keyboard height), K
+  MaterialSpec floor = FloorSpec();
+  float exposure_stops = 0;  // the display exposure these lights are set for
+};
+
+enum class CameraPreset { kOverhead, kPlayer, kSide, kCloseupRight };
+
+// One preset: where the camera looks from and how much it takes in.
+struct CameraPresetOptions {
+  // Direction from the framed box's centre to the eye: azimuth about +y from +z (the player's
+  // side; 90 is the treble end, +x), elevation above the horizontal; degrees.
+  double azimuth_deg = 0;
+  double elevation_deg = 60;
+  double fov_y_deg = 30;
+  // Fraction of the image's half-width and half-height kept free around the framed box.
+  double margin = 0.05;
+  // The box framed: the used keys, extended toward the player (z) and upward (y) so that the
+  // hands and wrists above the keys are in the picture, m.
+  double reach_toward_player_m = 0.12;
+  double reach_above_m = 0.06;
+  // Thin lens: aperture radius (0: pinhole), m; focus at the box centre.
+  double aperture_radius_m = 0;
+  // The camera stays between these distances from the box centre (m): a small range of keys
+  // narrows the field of view instead of coming nearer, a large one widens it instead of going
+  // further, so that the eye stays where the preset puts it (e.g. in front of the shoulders,
+  // whose sleeve ends must stay out of the picture).
+  double min_distance_m = 0.5;
+  double max_distance_m = 100;
+};
+
+struct CameraRigOptions {
+  // The paper's view (its Fig. 8, Fig. 10): both hands from above, on the player's side; no
+  // further than 0.65 m so that the eye stays in front of the shoulders.
+  CameraPresetOptions overhead{0, 62, 28, 0.04, 0.14, 0.05, 0, 0.6, 0.65};
+  // Over the player's right shoulder: from +z above and behind the hands, in front of the
+  // shoulders (z < 0.40 m) so that they stay out of the picture.
+  CameraPresetOptions player{15, 58, 45, 0.04, 0.10, 0.04, 0, 0.5, 0.56};
+  // From the treble end, low.
+  CameraPresetOptions side{72, 16, 30, 0.04, 0.10, 0.06, 0, 0.6, 100};
+  // The right hand's region, tighter.
+  CameraPresetOptions closeup_right{22, 48, 30, 0.06, 0.10, 0.06, 0, 0.45, 100};
+  // Semitones added below the lowest and above the highest used pitch (clamped to the 88).
+  int margin_semitones = 2;
+  // closeup-right frames only the top this many semitones of the used range.
+  int closeup_span_semitones = 19;
+};
+
+// Everything config/scene/default.toml sets: the piano, the studio, the cameras, and the
+// player's materials, which the frame builder puts on the hand, nail and sleeve meshes.
+struct SceneOptions {
+  PianoOptions piano;
+  StudioOptions studio;
+  CameraRigOptions cameras;
+  MaterialSpec skin = SkinSpec();
+  MaterialSpec nail = NailSpec();
+  MaterialSpec sleeve = SleeveSpec();
+};
+
+}  // namespace ph::scene

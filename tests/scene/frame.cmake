@@ -1,0 +1,12 @@
+# The per-frame scene over the bundled excerpts, its golden frames and its benchmark.
+ph_add_test(scene_frame_test frame_builder_test.cpp LIBS ph_scene LABELS slow)
+add_executable(scene_frame_still frame_still.cpp)
+target_link_libraries(scene_frame_still PRIVATE ph_scene)
+ph_target_defaults(scene_frame_still)
+if(PH_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+  add_executable(scene_frame_benchmark frame_builder_benchmark.cpp)
+  target_link_libraries(scene_frame_benchmark PRIVATE ph_scene ph_test_util benchmark::benchmark)
+  ph_target_defaults(scene_frame_benchmark)
+endif()
+ph_add_test(scene_golden_test golden_frame_test.cpp LIBS ph_scene ph_test_golden LABELS slow)

@@ -1,0 +1,73 @@
+// Per-frame cost of the scene: skinning both arms and refitting their BVHs (issue 5's target is
+// under 5 ms a frame at the default mesh density), and the whole Build(t) with the keys.
+#include <benchmark/benchmark.h>
+
+#include <memory>
+
+#include "scene/frame_builder.h"
+#include "scores/reader.h"
+#include "solver/fingering.h"
+#include "solver/motion_builder.h"
+#include "tests/test_util.h"
+
+namespace ph::scene {
+namespace {
+
+struct Fixture {
+  scores::Performance performance;
+  solver::ArmModel left{solver::ArmModelOptions{}, solver::Side::kLeft};
+  solver::ArmModel right{solver::ArmModelOptions{}, solver::Side::kRight};
+  std::unique_ptr<solver::BuiltMotion> built;
+  const FrameBuilderOptions options;
+  std::unique_ptr<FrameBuilder> builder;
+
+  Fixture() {
+    performance = scores::ReadPerformance(
+        (ph::testing::SourceDir() / "scores/library/fur_elise.musicxml").string());
+    solver::AssignFingering(performance);
+    built = std::make_unique<solver::BuiltMotion>(
+        solver::BuildMotion(performance, left, right, solver::DefaultKeyboard(), {}));
+    builder = std::make_unique<FrameBuilder>(built->motion, left, right, solver::DefaultKeyboard(),
+                                             options);
+  }
+};
+
+Fixture& Shared() {
+  static Fixture fixture;
+  return fixture;
+}
+
+// Build(t) over successive frames at 30 fps: FK, skinning of skin and sleeve of both arms, nail
+// instances, 88 key instances, and the Embree commit that refits the deformed meshes.
+void BM_BuildFrame(benchmark::State& state) {
+  Fixture& f = Shared();
+  const solver::Motion& motion = f.built->motion;
+  double t = motion.start_s();
+  size_t triangles = 0;
+  for (auto _ : state) {
+    triangles = f.builder->Build(t).TriangleCount();
+    t += 1.0 / 30;
+    if (t > motion.end_s()) t = motion.start_s();
+  }
+  state.counters["triangles"] = static_cast<double>(triangles);
+  state.counters["skin_vertices"] =
+      static_cast<double>(f.builder->meshes(solver::Side::kLeft).skin.positions.size() +
+                          f.builder->meshes(solver::Side::kRight).skin.positions.size());
+}
+BENCHMARK(BM_BuildFrame)->Unit(benchmark::kMillisecond);
+
+// The one-off cost of a builder: both arms' meshes, skin weights, the piano and the first BVH.
+void BM_Setup(benchmark::State& state) {
+  Fixture& f = Shared();
+  for (auto _ : state) {
+    const FrameBuilderOptions options;
+    FrameBuilder builder(f.built->motion, f.left, f.right, solver::DefaultKeyboard(), options);
+    benchmark::DoNotOptimize(builder.Build(f.built->motion.start_s()).TriangleCount());
+  }
+}
+BENCHMARK(BM_Setup)->Unit(benchmark::kSecond)->Iterations(1);
+
+}  // namespace
+}  // namespace ph::scene
+
+BENCHMARK_MAIN();

@@ -1,0 +1,269 @@
+// Tests of the piano: key hinge transforms against the keyboard's PressedPoint, prototypes and
+// instances, closed key meshes inside their outlines with the gaps kept, and the case clear of
+// the keys.
+#include "scene/piano.h"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+
+#include <cmath>
+#include <map>
+#include <set>
+#include <tuple>
+
+#include "scene/key_mesh.h"
+
+namespace ph::scene {
+namespace {
+
+using raytrace::Transform;
+using raytrace::Vec3;
+using solver::Key;
+
+Eigen::Vector3d ToEigen(const Vec3& v) {
+  return {v.x, v.y, v.z};
+}
+Vec3 ToVec3(const Eigen::Vector3d& v) {
+  return {static_cast<float>(v.x()), static_cast<float>(v.y()), static_cast<float>(v.z())};
+}
+
+struct PianoFixture : ::testing::Test {
+  raytrace::Scene scene;
+  const solver::Keyboard& keyboard = solver::DefaultKeyboard();
+  PianoOptions options;
+  Piano piano{keyboard, options, Transform(), &scene};
+};
+
+// The mesh of a key at rest in K (m).
+std::vector<Eigen::Vector3d> RestVertices(const Piano& piano, int pitch) {
+  std::vector<Eigen::Vector3d> out;
+  const Transform X = piano.KeyTransform(pitch, 0);
+  for (const Vec3& p : piano.KeyMesh(pitch).positions)
+    out.push_back(ToEigen(X.Point(p)));
+  return out;
+}
+
+// The distance in the (x, z) plane from a point to a key's footprint (the union of its front
+// and back boxes; a black key's base box), 0 inside.
+double DistanceToFootprint(const Key& k, double x, double z) {
+  auto box = [&](double x0, double x1, double z0, double z1) {
+    const double dx = std::max({x0 - x, 0.0, x - x1});
+    const double dz = std::max({z0 - z, 0.0, z - z1});
+    return std::hypot(dx, dz);
+  };
+  return std::min(box(k.front_x_min, k.front_x_max, k.notch_z, k.front_z),
+                  box(k.back_x_min, k.back_x_max, k.back_z, k.notch_z));
+}
+
+TEST_F(PianoFixture, RestTransformPlacesThePrototypeAtItsAnchor) {
+  for (const Key& k : keyboard.keys()) {
+    const Transform X = piano.KeyTransform(k.pitch, 0);
+    for (int i = 0; i < 3; ++i) {
+      for (int j = 0; j < 3; ++j)
+        EXPECT_NEAR(X.m[i][j], i == j ? 1 : 0, 1e-7) << k.pitch;
+    }
+    EXPECT_NEAR(X.m[0][3], piano.anchor_x(k.pitch), 1e-7);
+    EXPECT_NEAR(X.m[1][3], 0, 1e-7);
+    EXPECT_NEAR(X.m[2][3], 0, 1e-7);
+  }
+}
+
+TEST_F(PianoFixture, PressedKeyFrontEdgeDropsByItsDipAsPressedPointSays) {
+  for (const Key& k : keyboard.keys()) {
+    const Eigen::Vector3d front_K(k.centre_x, k.top_y, k.front_z);
+    const Eigen::Vector3d mid_K(k.centre_x, k.top_y, 0.5 * (k.front_z + k.back_z));
+    const Transform rest_inv = piano.KeyTransform(k.pitch, 0).Inverse();
+    for (double d : {0.0, 0.25, 0.5, 1.0}) {
+      const Transform X = piano.KeyTransform(k.pitch, d);
+      for (const auto& p_K : {front_K, mid_K}) {
+        const Eigen::Vector3d moved = ToEigen(X.Point(rest_inv.Point(ToVec3(p_K))));
+        const Eigen::Vector3d expected = keyboard.PressedPoint(k.pitch, p_K, d);
+        EXPECT_LT((moved - expected).norm(), 1e-6) << k.pitch << " at " << d;
+      }
+    }
+    const Eigen::Vector3d down =
+        ToEigen(piano.KeyTransform(k.pitch, 1).Point(rest_inv.Point(ToVec3(front_K))));
+    EXPECT_NEAR(front_K.y() - down.y(), k.dip_m, 1e-6) << k.pitch;
+    // Beyond the travel the key stops; a NaN depression leaves it at rest.
+    const Vec3 over = piano.KeyTransform(k.pitch, 3).Point(rest_inv.Point(ToVec3(front_K)));
+    EXPECT_NEAR(over.y, down.y(), 1e-7);
+    const Vec3 nan = piano.KeyTransform(k.pitch, NAN).Point(rest_inv.Point(ToVec3(front_K)));
+    EXPECT_NEAR(nan.y, front_K.y(), 1e-7);
+  }
+}
+
+TEST_F(PianoFixture, EightyEightInstancesOfAFewPrototypes) {
+  EXPECT_EQ(piano.num_instances(), 88);
+  // Nine white shapes (C D E F G A B, and the ends A0 and C8) and one black one.
+  EXPECT_EQ(piano.num_prototypes(), 10);
+  std::set<int> instances;
+  for (const Key& k : keyboard.keys())
+    instances.insert(piano.instance(k.pitch));
+  EXPECT_EQ(instances.size(), 88u);
+  // Keys of one pitch class share a prototype away from the ends; black and white never do.
+  for (int pitch = 24; pitch + 12 <= 107; ++pitch)
+    EXPECT_EQ(&piano.KeyMesh(pitch), &piano.KeyMesh(pitch + 12)) << pitch;
+  EXPECT_NE(&piano.KeyMesh(21), &piano.KeyMesh(33));  // A0 has no black key below
+  EXPECT_NE(&piano.KeyMesh(108), &piano.KeyMesh(96));
+  EXPECT_NE(piano.KeyMesh(60).material, piano.KeyMesh(61).material);
+  EXPECT_EQ(&piano.KeyMesh(61), &piano.KeyMesh(63));
+}
+
+// Welds vertices at 0.1 µm and counts each directed edge: a closed, consistently oriented
+// mesh has every edge once in each direction.
+void ExpectClosed(const raytrace::TriangleMesh& mesh, const std::string& what) {
+  std::map<std::tuple<long, long, long>, int> ids;
+  std::vector<int> weld(mesh.positions.size());
+  for (size_t i = 0; i < mesh.positions.size(); ++i) {
+    const Vec3& p = mesh.positions[i];
+    const auto key =
+        std::make_tuple(std::lround(p.x * 1e7), std::lround(p.y * 1e7), std::lround(p.z * 1e7));
+    weld[i] = ids.emplace(key, static_cast<int>(ids.size())).first->second;
+  }
+  std::map<std::pair<int, int>, int> edges;
+  for (size_t t = 0; t < mesh.indices.size(); t += 3) {
+    for (int e = 0; e < 3; ++e) {
+      const int a = weld[mesh.indices[t + e]], b = weld[mesh.indices[t + (e + 1) % 3]];
+      ASSERT_NE(a, b) << what << ": a degenerate triangle";
+      ++edges[{a, b}];
+    }
+  }
+  for (const auto& [edge, count] : edges) {
+    EXPECT_EQ(count, 1) << what;
+    const auto back = edges.find({edge.second, edge.first});
+    EXPECT_TRUE(back != edges.end() && back->second == 1) << what << ": an open edge";
+  }
+}
+
+// The enclosed volume by the divergence theorem (positive for outward-facing triangles).
+double Volume(const raytrace::TriangleMesh& mesh) {
+  double v = 0;
+  for (size_t t = 0; t < mesh.indices.size(); t += 3) {
+    const Eigen::Vector3d a = ToEigen(mesh.positions[mesh.indices[t]]);
+    const Eigen::Vector3d b = ToEigen(mesh.positions[mesh.indices[t + 1]]);
+    const Eigen::Vector3d c = ToEigen(mesh.positions[mesh.indices[t + 2]]);
+    v += a.dot(b.cross(c)) / 6;
+  }
+  return v;
+}
+
+TEST_F(PianoFixture, KeyMeshesAreClosedWithTheVolumeOfTheirOutline) {
+  for (int pitch : {21, 22, 23, 24, 25, 26, 28, 29, 30, 31, 33, 35, 108}) {
+    const Key& k = keyboard.key(pitch);
+    const raytrace::TriangleMesh& mesh = piano.KeyMesh(pitch);
+    ExpectClosed(mesh, "key " + std::to_string(pitch));
+    // Footprint area × height, less what the fillet (and a black key's taper) cuts away.
+    const double area = (k.front_x_max - k.front_x_min) * (k.front_z - k.notch_z) +
+                        (k.back_x_max - k.back_x_min) * (k.notch_z - k.back_z);
+    const double prism = area * (k.top_y - k.bottom_y);
+    EXPECT_LT(Volume(mesh), prism) << pitch;
+    EXPECT_GT(Volume(mesh), 0.97 * prism) << pitch;
+  }
+  for (const auto& part : piano.case_meshes())
+    ExpectClosed(part, "case part");
+}
+
+TEST_F(PianoFixture, KeyMeshesLieInsideTheirOutlinesAndReachTheTop) {
+  for (const Key& k : keyboard.keys()) {
+    double top = -1;
+    for (const Eigen::Vector3d& p : RestVertices(piano, k.pitch)) {
+      EXPECT_LE(DistanceToFootprint(k, p.x(), p.z()), 1e-6) << k.pitch;
+      EXPECT_GE(p.y(), k.bottom_y - 1e-6);
+      EXPECT_LE(p.y(), k.top_y + 1e-6);
+      top = std::max(top, p.y());
+      // The top face is inset from the outline by at least the fillet's radius.
+      if (p.y() > k.top_y - 1e-7) {
+        const double r = (k.black ? options.black_bevel_m : options.white_bevel_m) - 1e-6;
+        for (const auto& [dx, dz] : {std::pair{r, 0.0}, {-r, 0.0}, {0.0, r}, {0.0, -r}})
+          EXPECT_EQ(DistanceToFootprint(k, p.x() + dx, p.z() + dz), 0) << k.pitch;
+      }
+    }
+    EXPECT_NEAR(top, k.top_y, 1e-7) << k.pitch;
+  }
+}
+
+TEST_F(PianoFixture, NeighbouringKeysKeepTheGapAtRest) {
+  const double gap = keyboard.options().gap_m;
+  for (int i = 0; i + 1 < solver::kNumKeys; ++i) {
+    for (int j = i + 1; j <= std::min(i + 3, solver::kNumKeys - 1); ++j) {
+      const Key& a = keyboard.keys()[i];
+      const Key& b = keyboard.keys()[j];
+      double nearest = 1;
+      for (const Eigen::Vector3d& p : RestVertices(piano, a.pitch))
+        nearest = std::min(nearest, DistanceToFootprint(b, p.x(), p.z()));
+      for (const Eigen::Vector3d& p : RestVertices(piano, b.pitch))
+        nearest = std::min(nearest, DistanceToFootprint(a, p.x(), p.z()));
+      EXPECT_GE(nearest, gap - 1e-6) << a.pitch << " and " << b.pitch;
+    }
+  }
+}
+
+TEST_F(PianoFixture, CaseStaysClearOfTheKeysTravel) {
+  const Key& first = keyboard.keys().front();
+  const Key& last = keyboard.keys().back();
+  const double top = keyboard.options().black_height_m;
+  for (const auto& part : piano.case_meshes()) {
+    for (const Vec3& p : part.positions) {
+      const bool in_keys = p.x > first.front_x_min && p.x < last.front_x_max &&
+                           p.z > first.back_z && p.z < first.front_z &&
+                           p.y > first.bottom_y - 0.001 && p.y < top;
+      EXPECT_FALSE(in_keys) << p.x << " " << p.y << " " << p.z;
+    }
+  }
+}
+
+TEST(Piano, RaysSeeThePressedKeyWhereTheKeyboardPutsIt) {
+  raytrace::Scene scene;
+  const solver::Keyboard& keyboard = solver::DefaultKeyboard();
+  Piano piano(keyboard, PianoOptions{}, Transform(), &scene);
+  std::array<double, solver::kNumKeys> depression{};
+  depression[60 - solver::kLowestPitch] = 1;  // C4 down
+  depression[61 - solver::kLowestPitch] = 0.5;
+  piano.SetKeyDepressions(depression);
+  scene.Commit();
+  auto hit_y = [&](double x, double z) {
+    const raytrace::Ray ray{Vec3(static_cast<float>(x), 0.5f, static_cast<float>(z)),
+                            Vec3(0, -1, 0)};
+    const auto hit = scene.Intersect(ray);
+    EXPECT_TRUE(hit.has_value());
+    return hit ? hit->p.y : 1.0f;
+  };
+  for (int pitch : {60, 61, 62}) {
+    const Key& k = keyboard.key(pitch);
+    const Eigen::Vector3d p(k.centre_x, k.top_y, k.black ? k.front_z - 0.02 : k.front_z - 0.01);
+    const double d = depression[pitch - solver::kLowestPitch];
+    // A vertical ray meets the turned top a hair in front of the turned point: within 0.1 mm.
+    EXPECT_NEAR(hit_y(p.x(), p.z()), keyboard.PressedPoint(pitch, p, d).y(), 1e-4) << pitch;
+  }
+}
+
+TEST(Piano, PlacedInTheWorldByXWK) {
+  raytrace::Scene scene;
+  const Transform X_WK =
+      Transform::Translate({0.3f, 0.7f, -0.2f}) * Transform::Rotate({0, 1, 0}, 0.4f);
+  const solver::Keyboard& keyboard = solver::DefaultKeyboard();
+  Piano piano(keyboard, PianoOptions{}, X_WK, &scene);
+  Piano local(keyboard, PianoOptions{}, Transform(), &scene);
+  for (int pitch : {21, 60, 61, 108}) {
+    const Vec3 p(0.01f, 0.005f, -0.03f);
+    const Vec3 expected = X_WK.Point(local.KeyTransform(pitch, 0.7).Point(p));
+    const Vec3 got = piano.KeyTransform(pitch, 0.7).Point(p);
+    EXPECT_LT(raytrace::Length(got - expected), 1e-6f) << pitch;
+  }
+}
+
+TEST(KeyMesh, FilletedBoxIsClosedWithTheRoundedVolume) {
+  const raytrace::TriangleMesh box = BuildRoundedBox({0, 0, 0}, {0.1, 0.05, 0.2}, 0.01, 16, 0);
+  ExpectClosed(box, "box");
+  // Four quarter-round top edges remove (1 − π/4) r² of cross-section along their length; the
+  // four mitred corners, counted twice so, give back ∫ inset² dy = (5/3 − π/2) r³ each. The
+  // 16-chord polygon cuts ~8e-8 m³ more than the true arc.
+  const double r = 0.01;
+  const double cut =
+      (1 - M_PI / 4) * r * r * 2 * (0.1 + 0.2) - 4 * (5.0 / 3 - M_PI / 2) * r * r * r;
+  EXPECT_NEAR(Volume(box), 0.1 * 0.05 * 0.2 - cut, 1.2e-7);
+}
+
+}  // namespace
+}  // namespace ph::scene
