@@ -13,5 +13,9 @@ void AddFingeringCommand(CLI::App& app);
 void AddMotionCommand(CLI::App& app);
 void AddMetricsCommand(CLI::App& app);
 void AddThurstoneCommand(CLI::App& app);
+void AddMidiCommand(CLI::App& app);
+void AddRenderCommand(CLI::App& app);
+void AddExportCommand(CLI::App& app);
+void AddCompareCommand(CLI::App& app);
 
 }  // namespace ph::apps

@@ -19,6 +19,10 @@ int main(int argc, char** argv) {
   ph::apps::AddMotionCommand(app);
   ph::apps::AddMetricsCommand(app);
   ph::apps::AddThurstoneCommand(app);
+  ph::apps::AddMidiCommand(app);
+  ph::apps::AddRenderCommand(app);
+  ph::apps::AddExportCommand(app);
+  ph::apps::AddCompareCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -2,3 +2,4 @@
 include(${CMAKE_CURRENT_LIST_DIR}/reader.cmake OPTIONAL)
 include(${CMAKE_CURRENT_LIST_DIR}/library.cmake OPTIONAL)
 include(${CMAKE_CURRENT_LIST_DIR}/agreement.cmake OPTIONAL)
+include(${CMAKE_CURRENT_LIST_DIR}/midi_writer.cmake OPTIONAL)

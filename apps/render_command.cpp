@@ -1,0 +1,328 @@
+// `pianohands render SCORE`: the frames of the movie of a score, resumable, as EXR and PNG.
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "apps/commands.h"
+#include "apps/frame_spec.h"
+#include "apps/midi_command.h"
+#include "apps/motion_json.h"
+#include "apps/render_job.h"
+#include "apps/score_flags.h"
+#include "config/scene_config.h"
+#include "core/atomic_file.h"
+#include "core/error.h"
+#include "core/sha256.h"
+#include "raytrace/denoiser.h"
+#include "raytrace/render.h"
+#include "scene/frame_builder.h"
+#include "scores/midi_writer.h"
+#include "solver/fingering.h"
+
+#ifndef PH_VERSION
+#define PH_VERSION "unknown"
+#endif
+
+namespace ph::apps {
+namespace {
+
+namespace fs = std::filesystem;
+namespace rt = ph::raytrace;
+
+// What a preset sets unless a flag says otherwise.
+struct Preset {
+  int width, height, spp, max_depth;
+  double fps;
+};
+
+const std::map<std::string, Preset>& Presets() {
+  static const std::map<std::string, Preset> presets = {
+      {"test", {64, 36, 2, 3, 10}},
+      {"preview", {640, 360, 16, 4, 30}},
+      {"film", {1920, 1080, 256, 8, 30}},
+  };
+  return presets;
+}
+
+struct RenderFlags {
+  ScoreFlags score;
+  MotionConfig motion;  // method, keyframes, interp, hand_config, ignore_given (and fps)
+  std::string preset = "preview";
+  std::string camera = "overhead";
+  std::string scene_config;
+  double fps = 0;  // 0: the preset's
+  std::string resolution;
+  int spp = 0;
+  int max_depth = 0;
+  uint32_t seed = 0;
+  int threads = 0;
+  std::string frames;
+  std::string output;
+  bool overwrite = false;
+  std::string progress = "auto";
+  int chunk = 0;
+  int task = -1;
+  double lead_in_s = 0.5;
+  double tail_s = 1.0;
+  std::string ocio_config;
+  bool plan = false;
+  bool denoise = false;
+};
+
+void ParseResolution(const std::string& s, int* w, int* h) {
+  const size_t x = s.find('x');
+  char* end = nullptr;
+  const long wl = x == std::string::npos ? 0 : std::strtol(s.c_str(), &end, 10);
+  const bool w_ok = x != std::string::npos && end == s.c_str() + x;
+  const long hl = w_ok ? std::strtol(s.c_str() + x + 1, &end, 10) : 0;
+  if (!w_ok || end != s.c_str() + s.size() || wl <= 0 || hl <= 0 || wl > 16384 || hl > 16384)
+    throw Error("--resolution: expected WxH with positive integers, got '" + s + "'");
+  *w = static_cast<int>(wl);
+  *h = static_cast<int>(hl);
+}
+
+// Warnings of the score and the solver, once, before any frame: a few lines and a count.
+void PrintWarnings(const std::vector<std::string>& warnings) {
+  const size_t shown = std::min<size_t>(warnings.size(), 8);
+  for (size_t i = 0; i < shown; ++i)
+    std::fprintf(stderr, "warning: %s\n", warnings[i].c_str());
+  if (warnings.size() > shown)
+    std::fprintf(stderr, "warning: ... and %zu more (all of them are in render.json)\n",
+                 warnings.size() - shown);
+}
+
+void Run(RenderFlags f) {
+  // Settings: the preset, then the flags over it.
+  const Preset& preset = Presets().at(f.preset);
+  int width = preset.width, height = preset.height;
+  if (!f.resolution.empty()) ParseResolution(f.resolution, &width, &height);
+  const int spp = f.spp > 0 ? f.spp : preset.spp;
+  const int max_depth = f.max_depth > 0 ? f.max_depth : preset.max_depth;
+  const double fps = f.fps > 0 ? f.fps : preset.fps;
+  const int threads = DefaultThreadCount(f.threads);
+  if (f.output.empty())
+    f.output = "out/" + fs::path(f.score.score).stem().string() + "/beauty.%04d.exr";
+  const OutputPattern output(f.output);
+  const ProgressFormat progress = ParseProgressFormat(f.progress);
+  const scene::SceneOptions look = f.scene_config.empty()
+                                       ? config::DefaultSceneOptions()
+                                       : config::LoadSceneOptions(f.scene_config);
+
+  // The motion, as `pianohands motion` makes it.
+  f.motion.score = f.score.score;
+  f.motion.fps = fps;
+  const solver::MotionOptions motion_options = ToMotionOptions(f.motion);
+  scores::Performance p = f.score.Read();
+  if (f.motion.ignore_given)
+    for (scores::Note& n : p.notes)
+      n.finger.reset();
+  solver::AssignFingering(p);
+  const solver::ArmModelOptions arm = ToArmModelOptions(f.motion);
+  const solver::Keyboard& keyboard = solver::DefaultKeyboard();
+  // The shoulders placed for the piece, as `pianohands motion` places them.
+  const solver::ArmModel left(solver::PlacedArmOptions(arm, solver::Side::kLeft, p.notes, keyboard),
+                              solver::Side::kLeft);
+  const solver::ArmModel right(
+      solver::PlacedArmOptions(arm, solver::Side::kRight, p.notes, keyboard), solver::Side::kRight);
+  const solver::BuiltMotion built = solver::BuildMotion(p, left, right, keyboard, motion_options);
+  const solver::Motion& motion = built.motion;
+  std::vector<std::string> warnings;
+  for (const scores::Warning& w : p.warnings)
+    warnings.push_back(w.ToString());
+  for (const std::string& w : motion.warnings)
+    warnings.push_back(w);
+  PrintWarnings(warnings);
+
+  // The frames: all of the piece, or --frames, or one Slurm chunk of those.
+  FrameTiming timing;
+  timing.start_s = motion.start_s();
+  timing.end_s = motion.end_s();
+  timing.fps = fps;
+  timing.lead_in_s = f.lead_in_s;
+  timing.tail_s = f.tail_s;
+  const int frame_count = timing.FrameCount();
+  const std::vector<int> frames = JobFrames(f.frames, frame_count, f.chunk, f.task);
+  if (f.plan) {
+    // For scripts/slurm_render.sh: the frames to draw and their folder, nothing written.
+    std::printf("%s\n", nlohmann::json({{"frames", frames.size()},
+                                        {"frame_count", frame_count},
+                                        {"folder", output.Folder()}})
+                            .dump()
+                            .c_str());
+    return;
+  }
+
+  // The effective configuration and the sound track beside the frames, before any frame: an
+  // unwritable folder fails here, not after the first render.
+  PrepareOutputFolder(output);
+  const fs::path folder = output.Folder();
+  scores::WriteMidiFile(folder / "performance.mid",
+                        PlayedPerformance(p, motion_options.key_frames));
+  nlohmann::json j;
+  j["program"] = "pianohands render";
+  j["version"] = PH_VERSION;
+  j["score"] = f.score.score;
+  j["score_sha256"] = Sha256OfFile(f.score.score);
+  j["options"] = {{"preset", f.preset},
+                  {"camera", f.camera},
+                  {"scene_config", f.scene_config},
+                  {"as_written", f.score.as_written},
+                  {"hands", f.score.hands},
+                  {"width", width},
+                  {"height", height},
+                  {"spp", spp},
+                  {"max_depth", max_depth},
+                  {"seed", f.seed},
+                  {"threads", f.threads},
+                  {"frames", f.frames},
+                  {"chunk", f.chunk},
+                  {"output", f.output},
+                  {"overwrite", f.overwrite},
+                  {"lead_in_s", f.lead_in_s},
+                  {"tail_s", f.tail_s},
+                  {"ocio_config", f.ocio_config},
+                  {"denoise", f.denoise}};
+  j["motion"] = ConfigJson(f.motion, motion_options);
+  j["frames_per_second"] = fps;
+  j["frame_count"] = frame_count;
+  j["motion_start_s"] = timing.start_s;
+  j["motion_end_s"] = timing.end_s;
+  j["first_frame_time_s"] = timing.Time(1);
+  j["audio_offset_s"] = timing.AudioOffsetS();
+  j["midi"] = "performance.mid";
+  j["png_pattern"] = output.PngFfmpegPattern();
+  j["warnings"] = warnings;
+  WriteFileAtomically(folder / "render.json", j.dump(2) + "\n");
+  WriteFileAtomically(folder / "scene.toml", config::SceneOptionsToToml(look));
+
+  // The display transform now (a bad OCIO config fails before any work); the scene and its
+  // camera on the first frame that needs drawing, so that a rerun with every frame complete
+  // does not spend seconds meshing the arms.
+  scene::FrameBuilderOptions builder_options;
+  builder_options.look = look;
+  std::unique_ptr<scene::FrameBuilder> builder;
+  std::optional<rt::Camera> camera;
+  rt::DisplayOptions display_options;
+  display_options.ocio_config = f.ocio_config;
+  display_options.exposure_stops = look.studio.exposure_stops;
+  const rt::DisplayTransform display(display_options);
+  rt::RenderOptions ro;
+  ro.width = width;
+  ro.height = height;
+  ro.spp = spp;
+  ro.seed = f.seed;
+  ro.threads = threads;
+  ro.path.max_depth = max_depth;
+  rt::ExrMetadata meta;
+  meta.spp = spp;
+  meta.seed = f.seed;
+  meta.version = PH_VERSION;
+  meta.frames_per_second = fps;
+  meta.attributes = {{"score", f.score.score},
+                     {"scoreSha256", j["score_sha256"].get<std::string>()},
+                     {"preset", f.preset},
+                     {"camera", f.camera},
+                     {"method", f.motion.method},
+                     {"keyframes", f.motion.keyframes},
+                     {"interp", f.motion.interp},
+                     {"maxDepth", std::to_string(max_depth)},
+                     {"denoise", f.denoise ? "on" : "off"}};
+
+  RenderJobOptions job;
+  job.frames = frames;
+  job.timing = timing;
+  job.overwrite = f.overwrite;
+  job.progress = progress;
+  std::fprintf(stderr, "render: %zu of %d frames, %dx%d, %d spp, %d threads -> %s\n", frames.size(),
+               frame_count, width, height, spp, threads, f.output.c_str());
+  const RenderJobResult result = RunRenderJob(output, job, [&](const FrameTask& task) {
+    if (!builder) {
+      builder =
+          std::make_unique<scene::FrameBuilder>(motion, left, right, keyboard, builder_options);
+      camera.emplace(builder->Camera(f.camera, static_cast<double>(width) / height), width, height);
+    }
+    const rt::Scene& scene = builder->Build(task.time_s);
+    rt::RenderOptions frame_options = ro;
+    frame_options.frame = static_cast<uint32_t>(task.frame);
+    rt::RenderStats stats;
+    rt::Film film = rt::Render(scene, *camera, frame_options, &stats);
+    if (f.denoise) {
+      rt::DenoiseOptions denoise;
+      denoise.threads = threads;
+      film.denoised = rt::Denoise(film, denoise);
+    }
+    meta.non_finite = stats.non_finite;
+    WriteFrameFiles(task, film, *camera, display, meta);
+  });
+  std::fprintf(stderr, "render: %d frames drawn, %d already complete\n", result.rendered,
+               result.skipped);
+}
+
+}  // namespace
+
+void AddRenderCommand(CLI::App& app) {
+  auto f = std::make_shared<RenderFlags>();
+  CLI::App* cmd = app.add_subcommand(
+      "render", "Render the movie's frames of a score (EXR + PNG), resumable; see make_movie.sh");
+  AddScoreFlags(cmd, &f->score);
+  cmd->add_option("--preset", f->preset, "Resolution, samples and fps: test, preview or film")
+      ->check(CLI::IsMember({"test", "preview", "film"}))
+      ->capture_default_str();
+  cmd->add_option("--camera", f->camera, "Camera preset")
+      ->check(CLI::IsMember({"overhead", "player", "side", "closeup-right"}))
+      ->capture_default_str();
+  cmd->add_option("--scene", f->scene_config, "Look of the frame (config/scene/*.toml)")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--method", f->motion.method, "IK method: A simple, B weighted, C prior, D both")
+      ->check(CLI::IsMember({"A", "B", "C", "D"}));
+  cmd->add_option("--keyframes", f->motion.keyframes, "Key-frame group: a (no pre-keying) or b")
+      ->check(CLI::IsMember({"a", "b"}));
+  cmd->add_option("--interp", f->motion.interp, "Interpolation between key poses")
+      ->check(CLI::IsMember({"linear", "smooth"}));
+  cmd->add_option("--hand", f->motion.hand_config, "Arm-hand model file (config/hand/*.toml)")
+      ->check(CLI::ExistingFile);
+  cmd->add_flag("--ignore-given", f->motion.ignore_given, "Drop the score's fingers");
+  cmd->add_option("--fps", f->fps, "Frames per second (default: the preset's)")
+      ->check(CLI::Range(1.0, 240.0));
+  cmd->add_option("--resolution", f->resolution, "Image size WxH (default: the preset's)");
+  cmd->add_option("--spp", f->spp, "Samples per pixel (default: the preset's)")
+      ->check(CLI::Range(1, 1 << 20));
+  cmd->add_option("--max-depth", f->max_depth, "Longest path in segments (default: preset's)")
+      ->check(CLI::Range(1, 64));
+  cmd->add_option("--seed", f->seed, "Sampler seed")->capture_default_str();
+  cmd->add_option("--threads", f->threads,
+                  "Render threads (default: $SLURM_CPUS_PER_TASK, $OMP_NUM_THREADS, all cores)")
+      ->check(CLI::Range(0, 4096));
+  cmd->add_option("--frames", f->frames, "Frames to draw, from 1: 1-240 or 1-10,20,30-40");
+  cmd->add_option("-o,--output", f->output,
+                  "EXR pattern, %04d or #### for the frame (default out/SCORE/beauty.%04d.exr)");
+  cmd->add_flag("--overwrite", f->overwrite, "Redraw frames that are already complete");
+  cmd->add_option("--progress", f->progress, "auto (bar on a terminal), bar, lines, json, quiet")
+      ->check(CLI::IsMember({"auto", "bar", "lines", "json", "quiet"}))
+      ->capture_default_str();
+  cmd->add_option("--chunk", f->chunk,
+                  "Frames per Slurm array task: task $SLURM_ARRAY_TASK_ID draws entries "
+                  "[id*N, (id+1)*N) of the frames")
+      ->check(CLI::Range(1, 1 << 30));
+  cmd->add_option("--task", f->task, "The array task id instead of $SLURM_ARRAY_TASK_ID")
+      ->check(CLI::Range(0, 1 << 30));
+  cmd->add_option("--lead-in", f->lead_in_s, "Seconds shown before the motion starts")
+      ->check(CLI::Range(0.0, 60.0))
+      ->capture_default_str();
+  cmd->add_option("--tail", f->tail_s, "Seconds shown after the motion ends")
+      ->check(CLI::Range(0.0, 60.0))
+      ->capture_default_str();
+  cmd->add_option("--ocio-config", f->ocio_config, "OpenColorIO config for the PNGs ($OCIO)");
+  cmd->add_flag("--denoise", f->denoise,
+                "Denoise each frame (the EXR keeps the raw beauty as raw.R/G/B)");
+  cmd->add_flag("--plan", f->plan,
+                "Print the frames to draw and their folder as JSON, and render nothing");
+  cmd->callback([f] { Run(*f); });
+}
+
+}  // namespace ph::apps

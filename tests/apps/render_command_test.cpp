@@ -1,0 +1,113 @@
+// `pianohands render`, run as a user runs it: a two-frame render of a bundled score, its
+// record, a rerun that resumes, and bad input.
+#include <OpenImageIO/imageio.h>
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+
+#include "tests/test_util.h"
+
+namespace ph {
+namespace {
+
+namespace fs = std::filesystem;
+
+int RunProgram(const std::string& args, const fs::path& log) {
+  return std::system(
+      (std::string(PH_PIANOHANDS) + " " + args + " > " + log.string() + " 2>&1").c_str());
+}
+
+fs::path Score() {
+  return testing::SourceDir() / "scores/library/c_major_scale.musicxml";
+}
+
+TEST(RenderCommand, TwoTinyFramesTheirRecordAndAResumedRerun) {
+  const fs::path dir = fs::path(::testing::TempDir()) / "render_command_test";
+  fs::remove_all(dir);
+  const std::string args = "render " + Score().string() +
+                           " --preset test --resolution 16x9 --spp 1 --frames 2-3 --fps 10"
+                           " --progress json -o " +
+                           (dir / "b.%04d.exr").string();
+  const fs::path log = dir.string() + ".log";
+  ASSERT_EQ(RunProgram(args, log), 0) << testing::ReadFile(log);
+  for (const char* name : {"b.0002.exr", "b.0002.png", "b.0003.exr", "b.0003.png", "render.json",
+                           "performance.mid", "scene.toml"})
+    EXPECT_TRUE(fs::exists(dir / name)) << name;
+  EXPECT_FALSE(fs::exists(dir / "b.0001.exr"));
+  // One JSON progress line a frame.
+  EXPECT_NE(testing::ReadFile(log).find("{\"frame\": 3, \"time\": "), std::string::npos);
+
+  const nlohmann::json record = nlohmann::json::parse(testing::ReadFile(dir / "render.json"));
+  EXPECT_EQ(record["frames_per_second"], 10.0);
+  EXPECT_EQ(record["png_pattern"], "b.%04d.png");
+  EXPECT_EQ(record["score_sha256"].get<std::string>().size(), 64u);
+  EXPECT_EQ(record["options"]["spp"], 1);
+  const double start = record["motion_start_s"], end = record["motion_end_s"];
+  EXPECT_DOUBLE_EQ(record["first_frame_time_s"].get<double>(), start - 0.5);
+  EXPECT_DOUBLE_EQ(record["audio_offset_s"].get<double>(), 0.5 - start);
+  EXPECT_GE(record["frame_count"].get<int>(), static_cast<int>((end - start + 1.5) * 10));
+
+  // Frame 3 shows t = start − lead-in + 2 / fps and says so.
+  auto in = OIIO::ImageInput::open((dir / "b.0003.exr").string());
+  ASSERT_TRUE(in);
+  EXPECT_EQ(in->spec().get_int_attribute("pianohands:frame"), 3);
+  const OIIO::ParamValue* t = in->spec().find_attribute("pianohands:timeSeconds");
+  ASSERT_NE(t, nullptr);
+  EXPECT_NEAR(t->get<double>(), start - 0.5 + 0.2, 1e-9);
+  EXPECT_EQ(in->spec().get_string_attribute("pianohands:camera"), "overhead");
+  in->close();
+
+  // A rerun finds both frames complete and leaves their bytes alone.
+  const std::string exr = testing::ReadFile(dir / "b.0002.exr");
+  ASSERT_EQ(RunProgram(args, log), 0) << testing::ReadFile(log);
+  EXPECT_EQ(testing::ReadFile(log).find("\"frame\""), std::string::npos);
+  EXPECT_TRUE(testing::ReadFile(dir / "b.0002.exr") == exr);
+  fs::remove_all(dir);
+}
+
+TEST(RenderCommand, BadInputFailsWithAMessageAndNoFrame) {
+  const fs::path dir = fs::path(::testing::TempDir()) / "render_command_bad";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const fs::path log = dir / "log";
+  const std::string out = " -o " + (dir / "b.%04d.exr").string();
+  const std::string score = " " + Score().string() + " --preset test";
+  struct Case {
+    std::string args, message;
+  };
+  const Case cases[] = {
+      {"render no/such/score.musicxml" + out, "no/such/score.musicxml"},
+      {"render" + score + " --frames 1-3,x" + out, "'x'"},
+      {"render" + score + " --frames 1-100000" + out, "'1-100000'"},
+      {"render" + score + " --resolution 0x9" + out, "--resolution"},
+      {"render" + score + " --camera sideways" + out, "--camera"},
+      {"render" + score + " -o " + (dir / "b.png").string(), ".exr"},
+      {"render" + score + " --chunk 2" + out, "SLURM_ARRAY_TASK_ID"},
+      {"render" + score + " -o " + (dir / "log/sub/b.%04d.exr").string(), "output folder"},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.args);
+    EXPECT_NE(RunProgram(c.args, log), 0);
+    const std::string message = testing::ReadFile(log);
+    EXPECT_NE(message.find(c.message), std::string::npos) << message;
+  }
+  for (const auto& e : fs::directory_iterator(dir))
+    EXPECT_EQ(e.path().filename(), "log") << "left behind: " << e.path();
+}
+
+TEST(RenderCommand, PlanCountsTheFramesOfAnArrayTask) {
+  const fs::path log = fs::path(::testing::TempDir()) / "render_command_plan.log";
+  ASSERT_EQ(RunProgram("render " + Score().string() +
+                           " --preset test --frames 1-5 --chunk 2 --task 2 --plan -o x/b.%04d.exr",
+                       log),
+            0);
+  const nlohmann::json plan = nlohmann::json::parse(testing::ReadFile(log));
+  EXPECT_EQ(plan["frames"], 1);
+  EXPECT_EQ(plan["folder"], "x");
+}
+
+}  // namespace
+}  // namespace ph
