@@ -34,21 +34,6 @@ namespace {
 namespace fs = std::filesystem;
 namespace rt = ph::raytrace;
 
-// What a preset sets unless a flag says otherwise.
-struct Preset {
-  int width, height, spp, max_depth;
-  double fps;
-};
-
-const std::map<std::string, Preset>& Presets() {
-  static const std::map<std::string, Preset> presets = {
-      {"test", {64, 36, 2, 3, 10}},
-      {"preview", {640, 360, 16, 4, 30}},
-      {"film", {1920, 1080, 256, 8, 30}},
-  };
-  return presets;
-}
-
 struct RenderFlags {
   ScoreFlags score;
   MotionConfig motion;  // method, keyframes, interp, hand_config, ignore_given (and fps)
@@ -74,18 +59,6 @@ struct RenderFlags {
   bool denoise = false;
 };
 
-void ParseResolution(const std::string& s, int* w, int* h) {
-  const size_t x = s.find('x');
-  char* end = nullptr;
-  const long wl = x == std::string::npos ? 0 : std::strtol(s.c_str(), &end, 10);
-  const bool w_ok = x != std::string::npos && end == s.c_str() + x;
-  const long hl = w_ok ? std::strtol(s.c_str() + x + 1, &end, 10) : 0;
-  if (!w_ok || end != s.c_str() + s.size() || wl <= 0 || hl <= 0 || wl > 16384 || hl > 16384)
-    throw Error("--resolution: expected WxH with positive integers, got '" + s + "'");
-  *w = static_cast<int>(wl);
-  *h = static_cast<int>(hl);
-}
-
 // Warnings of the score and the solver, once, before any frame: a few lines and a count.
 void PrintWarnings(const std::vector<std::string>& warnings) {
   const size_t shown = std::min<size_t>(warnings.size(), 8);
@@ -98,9 +71,9 @@ void PrintWarnings(const std::vector<std::string>& warnings) {
 
 void Run(RenderFlags f) {
   // Settings: the preset, then the flags over it.
-  const Preset& preset = Presets().at(f.preset);
+  const RenderPreset& preset = FindRenderPreset(f.preset);
   int width = preset.width, height = preset.height;
-  if (!f.resolution.empty()) ParseResolution(f.resolution, &width, &height);
+  if (!f.resolution.empty()) ParseImageSize(f.resolution, &width, &height);
   const int spp = f.spp > 0 ? f.spp : preset.spp;
   const int max_depth = f.max_depth > 0 ? f.max_depth : preset.max_depth;
   const double fps = f.fps > 0 ? f.fps : preset.fps;
@@ -246,18 +219,7 @@ void Run(RenderFlags f) {
           std::make_unique<scene::FrameBuilder>(motion, left, right, keyboard, builder_options);
       camera.emplace(builder->Camera(f.camera, static_cast<double>(width) / height), width, height);
     }
-    const rt::Scene& scene = builder->Build(task.time_s);
-    rt::RenderOptions frame_options = ro;
-    frame_options.frame = static_cast<uint32_t>(task.frame);
-    rt::RenderStats stats;
-    rt::Film film = rt::Render(scene, *camera, frame_options, &stats);
-    if (f.denoise) {
-      rt::DenoiseOptions denoise;
-      denoise.threads = threads;
-      film.denoised = rt::Denoise(film, denoise);
-    }
-    meta.non_finite = stats.non_finite;
-    WriteFrameFiles(task, film, *camera, display, meta);
+    RenderAndWriteFrame(task, builder->Build(task.time_s), *camera, ro, f.denoise, display, meta);
   });
   std::fprintf(stderr, "render: %d frames drawn, %d already complete\n", result.rendered,
                result.skipped);
