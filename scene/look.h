@@ -166,9 +166,10 @@ struct CameraRigOptions {
   // The paper's view (its Fig. 8, Fig. 10): both hands from above, on the player's side; no
   // further than 0.65 m so that the eye stays in front of the shoulders.
   CameraPresetOptions overhead{0, 62, 28, 0.04, 0.14, 0.05, 0, 0.6, 0.65};
-  // Over the player's right shoulder: from +z above and behind the hands, in front of the
-  // shoulders (z < 0.40 m) so that they stay out of the picture.
-  CameraPresetOptions player{15, 58, 45, 0.04, 0.10, 0.04, 0, 0.5, 0.56};
+  // Over the player's right shoulder: from +z and toward the treble, so that the upper arm
+  // passes beside the picture instead of filling it (at 15° azimuth the right sleeve hid the
+  // keys), in front of the shoulders so that they stay out of it.
+  CameraPresetOptions player{40, 58, 45, 0.04, 0.10, 0.04, 0, 0.5, 0.56};
   // From the treble end, low.
   CameraPresetOptions side{72, 16, 30, 0.04, 0.10, 0.06, 0, 0.6, 100};
   // The right hand's region, tighter.

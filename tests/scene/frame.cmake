@@ -1,7 +1,7 @@
 # The per-frame scene over the bundled excerpts, its golden frames and its benchmark.
 ph_add_test(scene_frame_test frame_builder_test.cpp LIBS ph_scene LABELS slow)
 add_executable(scene_frame_still frame_still.cpp)
-target_link_libraries(scene_frame_still PRIVATE ph_scene)
+target_link_libraries(scene_frame_still PRIVATE ph_config)
 ph_target_defaults(scene_frame_still)
 if(PH_BENCHMARKS)
   find_package(benchmark REQUIRED)

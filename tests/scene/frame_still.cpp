@@ -1,9 +1,11 @@
 // A tool (not a test) to look at frames: frame_still SCORE TIME_S PRESET WIDTH SPP OUT.png
-// renders the default motion (pattern Cb) of SCORE at TIME_S from a camera preset.
+// [SCENE.toml] renders the default motion (pattern Cb) of SCORE at TIME_S from a camera preset,
+// with the look of SCENE.toml when given.
 #include <cstdio>
 #include <cstdlib>
 #include <string>
 
+#include "config/scene_config.h"
 #include "core/error.h"
 #include "raytrace/display.h"
 #include "raytrace/image_io.h"
@@ -15,8 +17,8 @@
 
 int main(int argc, char** argv) {
   using namespace ph;
-  if (argc != 7) {
-    std::fprintf(stderr, "usage: frame_still SCORE TIME_S PRESET WIDTH SPP OUT.png\n");
+  if (argc != 7 && argc != 8) {
+    std::fprintf(stderr, "usage: frame_still SCORE TIME_S PRESET WIDTH SPP OUT.png [SCENE.toml]\n");
     return 2;
   }
   try {
@@ -32,7 +34,8 @@ int main(int argc, char** argv) {
     solver::MotionOptions options;
     options.key_poses.ik.method = solver::IkMethod::kPrior;
     const solver::BuiltMotion built = solver::BuildMotion(p, left, right, keyboard, options);
-    const scene::FrameBuilderOptions frame_options;
+    scene::FrameBuilderOptions frame_options;
+    if (argc == 8) frame_options.look = config::LoadSceneOptions(argv[7]);
     scene::FrameBuilder builder(built.motion, left, right, keyboard, frame_options);
     const raytrace::Scene& scene = builder.Build(std::atof(argv[2]));
     raytrace::RenderOptions ro;
