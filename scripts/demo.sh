@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Sets up, builds and runs the main job on the bundled default score: read it, generate both
 # arms' motion with the paper's prior IK and pre-keying (pattern Cb), score that motion, render
-# the frames at the preview preset with the denoiser, and assemble out/demo/NAME.mp4 with sound.
+# the frames at the preview preset (640×360, 30 fps) with 4 samples a pixel and the denoiser, and
+# assemble out/demo/NAME.mp4 with sound.
 #
 #   scripts/demo.sh [SCORE] [--full]
 #
@@ -28,7 +29,7 @@ ph=build/release/apps/pianohands
 "$ph" info "$score"
 "$ph" motion "$score" --method C --keyframes b -o "out/demo/$name.motion.json"
 "$ph" metrics "out/demo/$name.motion.json"
-"$ph" render "$score" --preset preview --method C --keyframes b --denoise \
+"$ph" render "$score" --preset preview --spp 4 --method C --keyframes b --denoise \
   ${frames:+--frames "$frames"} --progress lines -o "out/demo/$name/beauty.%04d.exr"
 bash scripts/make_movie.sh "out/demo/$name" -o "out/demo/$name.mp4"
 echo "demo: the movie is out/demo/$name.mp4"
