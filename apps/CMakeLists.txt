@@ -19,6 +19,7 @@ add_executable(pianohands
   fingering_command.cpp
   motion_command.cpp
   motion_json.cpp
+  motion_frames.cpp
   metrics_command.cpp
   thurstone_command.cpp
   render_obj_command.cpp

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "apps/commands.h"
+#include "apps/motion_frames.h"
 #include "apps/motion_json.h"
 #include "apps/score_flags.h"
 #include "core/atomic_file.h"
@@ -34,32 +35,13 @@ struct ExportFlags {
 constexpr double kRadToDeg = 180.0 / std::numbers::pi;
 constexpr std::array<const char*, 2> kArmNames = {"left", "right"};
 
-// One sampled frame: q (rad) and fingertip pads (K, m) per arm, and the 88 depressions (0..1).
-struct Frame {
-  double t_s = 0;
-  std::array<solver::JointVector, 2> q;
-  std::array<std::array<Eigen::Vector3d, solver::kNumFingers>, 2> pads;
-  std::array<double, solver::kNumKeys> keys{};
-};
-
-std::vector<Frame> SampleFrames(const solver::Motion& motion,
-                                const std::array<const solver::ArmModel*, 2>& arms,
-                                const solver::Keyboard& keyboard, double fps) {
-  std::vector<Frame> frames;
+std::vector<MotionFrame> SampleFrames(const solver::Motion& motion,
+                                      const std::array<const solver::ArmModel*, 2>& arms,
+                                      const solver::Keyboard& keyboard, double fps) {
+  std::vector<MotionFrame> frames;
   solver::ArmData data;
-  for (double t : scene::SampleTimes(motion, fps)) {
-    Frame f;
-    f.t_s = t;
-    std::array<Eigen::Vector3d, 2 * solver::kNumFingers> all;
-    for (int s = 0; s < 2; ++s) {
-      f.q[s] = motion.Sample(arms[s]->side(), t);
-      solver::ForwardKinematics(*arms[s], f.q[s], &data);
-      for (int i = 0; i < solver::kNumFingers; ++i)
-        all[s * solver::kNumFingers + i] = f.pads[s][i] = data.p_KP[i];
-    }
-    f.keys = solver::KeyDepressions(keyboard, all);
-    frames.push_back(f);
-  }
+  for (double t : scene::SampleTimes(motion, fps))
+    frames.push_back(SampleMotionFrame(motion, *arms[0], *arms[1], keyboard, t, &data));
   return frames;
 }
 
@@ -68,7 +50,7 @@ std::vector<Frame> SampleFrames(const solver::Motion& motion,
 std::string FramesJson(const MotionConfig& c, const solver::MotionOptions& options,
                        const scores::Performance& p, const solver::Motion& motion,
                        const std::array<const solver::ArmModel*, 2>& arms,
-                       const std::vector<Frame>& frames) {
+                       const std::vector<MotionFrame>& frames) {
   nlohmann::json j;
   j["config"] = ConfigJson(c, options);
   j["units"] = {{"joints", "deg"}, {"fingertips", "m, keyboard frame K"}, {"keys", "0..1"}};
@@ -83,7 +65,7 @@ std::string FramesJson(const MotionConfig& c, const solver::MotionOptions& optio
     j["shoulders_K_m"][kArmNames[s]] = {arms[s]->p_KS().x(), arms[s]->p_KS().y(),
                                         arms[s]->p_KS().z()};
   nlohmann::json out = nlohmann::json::array();
-  for (const Frame& f : frames) {
+  for (const MotionFrame& f : frames) {
     nlohmann::json frame = {{"t_s", f.t_s}};
     for (int s = 0; s < 2; ++s) {
       nlohmann::json joints = nlohmann::json::object();
@@ -99,42 +81,6 @@ std::string FramesJson(const MotionConfig& c, const solver::MotionOptions& optio
   }
   j["frames"] = std::move(out);
   return j.dump() + "\n";
-}
-
-// One row a frame: t_s, per arm the 27 joints (deg) and the five pads (m), then the 88 keys.
-std::string FramesCsv(const std::vector<Frame>& frames) {
-  std::ostringstream out;
-  out << "t_s";
-  for (const char* arm : kArmNames) {
-    for (std::string_view name : solver::kJointNames)
-      out << ',' << arm << '_' << name << "_deg";
-    for (int i = 1; i <= solver::kNumFingers; ++i)
-      for (const char* axis : {"x", "y", "z"})
-        out << ',' << arm << "_f" << i << '_' << axis << "_m";
-  }
-  for (int p = solver::kLowestPitch; p <= solver::kHighestPitch; ++p)
-    out << ",key_" << p;
-  out << '\n';
-  char buffer[32];
-  auto put = [&](double v) {
-    std::snprintf(buffer, sizeof buffer, ",%.7g", v);
-    out << buffer;
-  };
-  for (const Frame& f : frames) {
-    std::snprintf(buffer, sizeof buffer, "%.6f", f.t_s);
-    out << buffer;
-    for (int s = 0; s < 2; ++s) {
-      for (int j = 0; j < solver::kNumJoints; ++j)
-        put(f.q[s][j] * kRadToDeg);
-      for (const Eigen::Vector3d& p : f.pads[s])
-        for (int a = 0; a < 3; ++a)
-          put(p[a]);
-    }
-    for (double d : f.keys)
-      put(d);
-    out << '\n';
-  }
-  return out.str();
 }
 
 void Run(ExportFlags& flags) {
@@ -173,14 +119,16 @@ void Run(ExportFlags& flags) {
     std::fprintf(stderr, "%s -> %s\n", c.score.c_str(), flags.gltf.c_str());
   }
   if (!flags.json.empty() || !flags.csv.empty()) {
-    const std::vector<Frame> frames = SampleFrames(motion, {&left, &right}, keyboard, c.fps);
+    const std::vector<MotionFrame> frames = SampleFrames(motion, {&left, &right}, keyboard, c.fps);
     if (!flags.json.empty()) {
       WriteFileAtomically(flags.json, FramesJson(c, options, p, motion, {&left, &right}, frames));
       std::fprintf(stderr, "%s: %zu frames -> %s\n", c.score.c_str(), frames.size(),
                    flags.json.c_str());
     }
     if (!flags.csv.empty()) {
-      WriteFileAtomically(flags.csv, FramesCsv(frames));
+      std::ostringstream csv;
+      WriteMotionFramesCsv(csv, frames, AngleUnit::kDegrees);
+      WriteFileAtomically(flags.csv, csv.str());
       WriteFileAtomically(flags.csv + ".config.json", ConfigJson(c, options).dump(2) + "\n");
       std::fprintf(stderr, "%s: %zu frames -> %s\n", c.score.c_str(), frames.size(),
                    flags.csv.c_str());

@@ -9,6 +9,7 @@
 #include <string>
 
 #include "apps/commands.h"
+#include "apps/motion_frames.h"
 #include "apps/motion_json.h"
 #include "core/atomic_file.h"
 #include "core/error.h"
@@ -26,68 +27,10 @@ struct MotionFlags {
   bool csv = false;
 };
 
-// One sampled frame: q and fingertip pads per arm (left, right), and the 88 depressions.
-struct Frame {
-  double t = 0;
-  std::array<solver::JointVector, 2> q;
-  std::array<std::array<Eigen::Vector3d, solver::kNumFingers>, 2> pads;
-  std::array<double, solver::kNumKeys> keys{};
-};
-
-Frame SampleFrame(const solver::Motion& motion, const solver::ArmModel& left,
-                  const solver::ArmModel& right, const solver::Keyboard& keyboard, double t,
-                  solver::ArmData* data) {
-  Frame f;
-  f.t = t;
-  std::array<Eigen::Vector3d, 2 * solver::kNumFingers> all;
-  for (int s = 0; s < 2; ++s) {
-    const solver::ArmModel& model = s == 0 ? left : right;
-    f.q[s] = motion.Sample(model.side(), t);
-    solver::ForwardKinematics(model, f.q[s], data);
-    for (int i = 0; i < solver::kNumFingers; ++i)
-      all[s * solver::kNumFingers + i] = f.pads[s][i] = data->p_KP[i];
-  }
-  f.keys = solver::KeyDepressions(keyboard, all);
-  return f;
-}
-
-void WriteCsv(std::ostream& out, const std::vector<Frame>& frames) {
-  out << "t_s";
-  for (const char* arm : {"left", "right"}) {
-    for (std::string_view name : solver::kJointNames)
-      out << ',' << arm << '_' << name << "_rad";
-    for (int i = 1; i <= solver::kNumFingers; ++i)
-      for (const char* axis : {"x", "y", "z"})
-        out << ',' << arm << "_f" << i << '_' << axis << "_m";
-  }
-  for (int p = solver::kLowestPitch; p <= solver::kHighestPitch; ++p)
-    out << ",key_" << p;
-  out << '\n';
-  char buffer[32];
-  auto put = [&](double v) {
-    std::snprintf(buffer, sizeof buffer, ",%.7g", v);
-    out << buffer;
-  };
-  for (const Frame& f : frames) {
-    std::snprintf(buffer, sizeof buffer, "%.6f", f.t);
-    out << buffer;
-    for (int s = 0; s < 2; ++s) {
-      for (int j = 0; j < solver::kNumJoints; ++j)
-        put(f.q[s](j));
-      for (const Eigen::Vector3d& p : f.pads[s])
-        for (int a = 0; a < 3; ++a)
-          put(p(a));
-    }
-    for (double d : f.keys)
-      put(d);
-    out << '\n';
-  }
-}
-
-nlohmann::json FramesJson(const std::vector<Frame>& frames) {
+nlohmann::json FramesJson(const std::vector<MotionFrame>& frames) {
   nlohmann::json out = nlohmann::json::array();
-  for (const Frame& f : frames) {
-    nlohmann::json frame = {{"t_s", f.t}};
+  for (const MotionFrame& f : frames) {
+    nlohmann::json frame = {{"t_s", f.t_s}};
     for (int s = 0; s < 2; ++s) {
       nlohmann::json tips = nlohmann::json::array();
       for (const Eigen::Vector3d& p : f.pads[s])
@@ -168,12 +111,12 @@ void Run(const MotionFlags& flags) {
   const solver::BuiltMotion built = solver::BuildMotion(p, left, right, keyboard, options);
   const solver::Motion& motion = built.motion;
 
-  std::vector<Frame> frames;
+  std::vector<MotionFrame> frames;
   solver::ArmData data;
   const int count = static_cast<int>(std::floor((motion.end_s() - motion.start_s()) * c.fps)) + 1;
   for (int k = 0; k < count; ++k)
     frames.push_back(
-        SampleFrame(motion, left, right, keyboard, motion.start_s() + k / c.fps, &data));
+        SampleMotionFrame(motion, left, right, keyboard, motion.start_s() + k / c.fps, &data));
   for (const std::string& w : SummariseWarnings(motion.warnings))
     std::fprintf(stderr, "warning: %s\n", w.c_str());
 
@@ -181,7 +124,7 @@ void Run(const MotionFlags& flags) {
   WriteAtomically(flags.output, [&](const std::filesystem::path& tmp) {
     std::ofstream out(tmp);
     if (flags.csv) {
-      WriteCsv(out, frames);
+      WriteMotionFramesCsv(out, frames, AngleUnit::kRadians);
     } else {
       nlohmann::json j;
       j["config"] = ConfigJson(c, options);
