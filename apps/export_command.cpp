@@ -89,19 +89,12 @@ void Run(ExportFlags& flags) {
   MotionConfig& c = flags.config;
   c.score = flags.score.score;
   const solver::MotionOptions options = ToMotionOptions(c);
-  const solver::ArmModelOptions arm = ToArmModelOptions(c);
-  scores::Performance p = flags.score.Read();
-  if (c.ignore_given)
-    for (scores::Note& n : p.notes)
-      n.finger.reset();
-  solver::AssignFingering(p);
   const solver::Keyboard& keyboard = solver::DefaultKeyboard();
   // The shoulders placed for each hand's keys, as `pianohands motion` places them.
-  const solver::ArmModel left(solver::PlacedArmOptions(arm, solver::Side::kLeft, p.notes, keyboard),
-                              solver::Side::kLeft);
-  const solver::ArmModel right(
-      solver::PlacedArmOptions(arm, solver::Side::kRight, p.notes, keyboard), solver::Side::kRight);
-  const solver::BuiltMotion built = solver::BuildMotion(p, left, right, keyboard, options);
+  const ScoreMotion made(flags.score.Read(), c);
+  const scores::Performance& p = made.performance;
+  const solver::ArmModel &left = made.left, &right = made.right;
+  const solver::BuiltMotion& built = made.built;
   const solver::Motion& motion = built.motion;
   if (!motion.warnings.empty())
     std::fprintf(stderr, "warning: %zu warnings from the motion (see `pianohands motion`)\n",

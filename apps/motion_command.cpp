@@ -96,19 +96,12 @@ std::vector<std::string> SummariseWarnings(const std::vector<std::string>& warni
 void Run(const MotionFlags& flags) {
   const MotionConfig& c = flags.config;
   const solver::MotionOptions options = ToMotionOptions(c);
-  const solver::ArmModelOptions arm = ToArmModelOptions(c);
-  scores::Performance p = scores::ReadPerformance(c.score);
-  if (c.ignore_given)
-    for (scores::Note& n : p.notes)
-      n.finger.reset();
-  solver::AssignFingering(p);
   const solver::Keyboard& keyboard = solver::DefaultKeyboard();
   // Each shoulder placed for its hand's keys (`metrics` places them again from the notes).
-  const solver::ArmModel left(solver::PlacedArmOptions(arm, solver::Side::kLeft, p.notes, keyboard),
-                              solver::Side::kLeft);
-  const solver::ArmModel right(
-      solver::PlacedArmOptions(arm, solver::Side::kRight, p.notes, keyboard), solver::Side::kRight);
-  const solver::BuiltMotion built = solver::BuildMotion(p, left, right, keyboard, options);
+  const ScoreMotion made(scores::ReadPerformance(c.score), c);
+  const scores::Performance& p = made.performance;
+  const solver::ArmModel &left = made.left, &right = made.right;
+  const solver::BuiltMotion& built = made.built;
   const solver::Motion& motion = built.motion;
 
   std::vector<MotionFrame> frames;

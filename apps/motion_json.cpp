@@ -2,9 +2,11 @@
 #include "apps/motion_json.h"
 
 #include <fstream>
+#include <utility>
 
 #include "config/arm_model_config.h"
 #include "core/error.h"
+#include "solver/fingering.h"
 
 namespace ph::apps {
 
@@ -32,6 +34,31 @@ solver::ArmModelOptions ToArmModelOptions(const MotionConfig& config) {
   if (config.hand_config.empty()) return {};
   return config::LoadArmModelOptions(config.hand_config);
 }
+
+namespace {
+
+// The score with every note fingered: its own fingers (none under ignore_given), the rest chosen.
+scores::Performance Fingered(scores::Performance p, bool ignore_given) {
+  if (ignore_given)
+    for (scores::Note& n : p.notes)
+      n.finger.reset();
+  solver::AssignFingering(p);
+  return p;
+}
+
+}  // namespace
+
+ScoreMotion::ScoreMotion(scores::Performance score, const MotionConfig& config)
+    : performance(Fingered(std::move(score), config.ignore_given)),
+      hand(ToArmModelOptions(config)),
+      left(solver::PlacedArmOptions(hand, solver::Side::kLeft, performance.notes,
+                                    solver::DefaultKeyboard()),
+           solver::Side::kLeft),
+      right(solver::PlacedArmOptions(hand, solver::Side::kRight, performance.notes,
+                                     solver::DefaultKeyboard()),
+            solver::Side::kRight),
+      built(solver::BuildMotion(performance, left, right, solver::DefaultKeyboard(),
+                                ToMotionOptions(config))) {}
 
 json ConfigJson(const MotionConfig& c, const solver::MotionOptions& o) {
   const solver::KeyFrameOptions& k = o.key_frames;

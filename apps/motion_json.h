@@ -33,6 +33,21 @@ solver::MotionOptions ToMotionOptions(const MotionConfig& config);
 // The arm model options of a configuration (its hand_config file, or the defaults).
 solver::ArmModelOptions ToArmModelOptions(const MotionConfig& config);
 
+// A score's motion as `pianohands motion` makes it: the score's fingers (dropped first under
+// ignore_given) completed by AssignFingering, each shoulder placed for its hand's keys
+// (PlacedArmOptions), then BuildMotion on the default keyboard. Built in place: the motion
+// refers to nothing, but FrameBuilder and the exporters refer to its members.
+struct ScoreMotion {
+  ScoreMotion(scores::Performance score, const MotionConfig& config);
+  ScoreMotion(const ScoreMotion&) = delete;
+  ScoreMotion& operator=(const ScoreMotion&) = delete;
+
+  scores::Performance performance;
+  solver::ArmModelOptions hand;  // the configuration's hand file, before the shoulders are placed
+  solver::ArmModel left, right;
+  solver::BuiltMotion built;
+};
+
 nlohmann::json ConfigJson(const MotionConfig& config, const solver::MotionOptions& options);
 nlohmann::json NotesJson(const std::vector<scores::Note>& notes);
 nlohmann::json KeyPosesJson(const solver::Motion& motion);

@@ -90,19 +90,12 @@ void Run(RenderFlags f) {
   f.motion.score = f.score.score;
   f.motion.fps = fps;
   const solver::MotionOptions motion_options = ToMotionOptions(f.motion);
-  scores::Performance p = f.score.Read();
-  if (f.motion.ignore_given)
-    for (scores::Note& n : p.notes)
-      n.finger.reset();
-  solver::AssignFingering(p);
-  const solver::ArmModelOptions arm = ToArmModelOptions(f.motion);
   const solver::Keyboard& keyboard = solver::DefaultKeyboard();
   // The shoulders placed for the piece, as `pianohands motion` places them.
-  const solver::ArmModel left(solver::PlacedArmOptions(arm, solver::Side::kLeft, p.notes, keyboard),
-                              solver::Side::kLeft);
-  const solver::ArmModel right(
-      solver::PlacedArmOptions(arm, solver::Side::kRight, p.notes, keyboard), solver::Side::kRight);
-  const solver::BuiltMotion built = solver::BuildMotion(p, left, right, keyboard, motion_options);
+  const ScoreMotion made(f.score.Read(), f.motion);
+  const scores::Performance& p = made.performance;
+  const solver::ArmModel &left = made.left, &right = made.right;
+  const solver::BuiltMotion& built = made.built;
   const solver::Motion& motion = built.motion;
   std::vector<std::string> warnings;
   for (const scores::Warning& w : p.warnings)
