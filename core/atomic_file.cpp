@@ -3,6 +3,8 @@
 
 #include <unistd.h>
 
+#include <cerrno>
+#include <cstring>
 #include <fstream>
 #include <string>
 
@@ -37,10 +39,15 @@ void WriteAtomically(const fs::path& path, const std::function<void(const fs::pa
 
 void WriteFileAtomically(const fs::path& path, std::string_view bytes) {
   WriteAtomically(path, [&](const fs::path& tmp) {
+    errno = 0;
     std::ofstream out(tmp, std::ios::binary);
     out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
     out.close();
-    if (!out) throw Error(SourceLocation{path.string()}, "cannot write the file");
+    // The stream keeps no reason; errno from the failing write or close usually is it.
+    if (!out)
+      throw Error(SourceLocation{path.string()},
+                  std::string("cannot write the file") +
+                      (errno != 0 ? std::string(": ") + std::strerror(errno) : ""));
   });
 }
 

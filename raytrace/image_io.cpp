@@ -1,11 +1,12 @@
 // EXR and PNG output through OpenImageIO, written to a temporary name and renamed.
 #include "raytrace/image_io.h"
 
+#include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
 
 #include <cmath>
-#include <filesystem>
-#include <system_error>
+#include <string_view>
+#include <vector>
 
 #include "core/atomic_file.h"
 #include "core/error.h"
@@ -13,16 +14,21 @@
 namespace ph::raytrace {
 namespace {
 
-namespace fs = std::filesystem;
-
+// Encodes the image in memory and writes the bytes ourselves: OpenImageIO's PNG writer was
+// seen to close a truncated file on a full disk without an error, whereas our write checks
+// every byte reached the file before the rename.
 void WriteThenRename(const std::string& path, const OIIO::ImageSpec& spec, OIIO::TypeDesc data_type,
                      const void* data) {
-  WriteAtomically(path, [&](const fs::path& tmp) {
-    auto out = OIIO::ImageOutput::create(tmp.string());
-    if (!out) throw Error(SourceLocation{path}, "no image writer: " + OIIO::geterror());
-    if (!out->open(tmp.string(), spec) || !out->write_image(data_type, data) || !out->close())
-      throw Error(SourceLocation{path}, "cannot write the image: " + out->geterror());
-  });
+  std::vector<unsigned char> bytes;
+  OIIO::Filesystem::IOVecOutput proxy(bytes);
+  auto out = OIIO::ImageOutput::create(path, &proxy);
+  if (!out) throw Error(SourceLocation{path}, "no image writer: " + OIIO::geterror());
+  if (!out->supports("ioproxy") || !out->set_ioproxy(&proxy))
+    throw Error(SourceLocation{path}, "the image writer cannot encode in memory");
+  if (!out->open(path, spec) || !out->write_image(data_type, data) || !out->close())
+    throw Error(SourceLocation{path}, "cannot encode the image: " + out->geterror());
+  WriteFileAtomically(path,
+                      std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
 }
 
 // OpenEXR stores matrices for row vectors (p' = p M): the transpose of ours.

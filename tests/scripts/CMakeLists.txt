@@ -14,3 +14,10 @@ set_tests_properties(slurm_render_test PROPERTIES LABELS "slurm;slow" TIMEOUT 18
 add_test(NAME disk_full_test
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/disk_full_test.sh $<TARGET_FILE:render_job_driver>)
 set_tests_properties(disk_full_test PROPERTIES LABELS "scripts" TIMEOUT 60 SKIP_RETURN_CODE 77)
+
+# raytrace's EXR and PNG writers on a full disk: the PNG must not be left truncated (root only).
+add_test(NAME image_disk_full_test
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/image_disk_full_test.sh
+                 $<TARGET_FILE:pianohands> ${PROJECT_SOURCE_DIR})
+set_tests_properties(image_disk_full_test PROPERTIES LABELS "scripts" TIMEOUT 60
+                                                     SKIP_RETURN_CODE 77)
