@@ -110,10 +110,9 @@ void Run(CompareFlags f) {
   solver::AssignFingering(p);
 
   // The arms, each shoulder placed for its hand's keys as `pianohands motion` places them.
-  solver::ArmModelOptions arm = ToArmModelOptions(f.motion);
   // --sigma over the hand file's prior_covariance (anatomical unless the file says otherwise).
-  if (f.sigma == "identity") arm.prior_covariance = solver::PriorCovariance::kIdentity;
-  if (f.sigma == "anatomical") arm.prior_covariance = solver::PriorCovariance::kAnatomical;
+  f.motion.prior_covariance = f.sigma;
+  const solver::ArmModelOptions arm = ToArmModelOptions(f.motion);
   f.sigma = arm.prior_covariance == solver::PriorCovariance::kIdentity ? "identity" : "anatomical";
   const solver::Keyboard& keyboard = solver::DefaultKeyboard();
   const solver::ArmModel left(solver::PlacedArmOptions(arm, solver::Side::kLeft, p.notes, keyboard),

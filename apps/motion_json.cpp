@@ -31,8 +31,17 @@ solver::MotionOptions ToMotionOptions(const MotionConfig& config) {
 }
 
 solver::ArmModelOptions ToArmModelOptions(const MotionConfig& config) {
-  if (config.hand_config.empty()) return {};
-  return config::LoadArmModelOptions(config.hand_config);
+  solver::ArmModelOptions arm;
+  if (!config.hand_config.empty()) arm = config::LoadArmModelOptions(config.hand_config);
+  if (config.prior_covariance == "identity") {
+    arm.prior_covariance = solver::PriorCovariance::kIdentity;
+  } else if (config.prior_covariance == "anatomical") {
+    arm.prior_covariance = solver::PriorCovariance::kAnatomical;
+  } else if (!config.prior_covariance.empty()) {
+    throw Error("unknown prior covariance '" + config.prior_covariance +
+                "'; use anatomical or identity");
+  }
+  return arm;
 }
 
 namespace {
@@ -176,6 +185,9 @@ LoadedMotion ReadMotionFile(const std::string& path) {
     out.config.interp = c.at("interp").get<std::string>();
     out.config.fps = c.at("fps").get<double>();
     out.config.hand_config = c.at("hand_config").get<std::string>();
+    // Written by `compare --sigma`; `motion` uses the hand file's.
+    if (c.contains("prior_covariance"))
+      out.config.prior_covariance = c.at("prior_covariance").get<std::string>();
     for (const json& n : j.at("notes")) {
       scores::Note note;
       note.pitch = n.at("pitch").get<int>();

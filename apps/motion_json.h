@@ -23,6 +23,8 @@ struct MotionConfig {
   std::string interp = "linear";
   double fps = 60;
   std::string hand_config;  // empty: the built-in defaults (= config/hand/default.toml)
+  // "anatomical" | "identity" over the hand file's prior covariance; empty: the file's.
+  std::string prior_covariance;
   bool ignore_given = false;
 };
 
@@ -30,7 +32,8 @@ struct MotionConfig {
 solver::IkMethod MethodFromLetter(const std::string& letter);
 // The MotionOptions of a configuration (key frames group, method, interpolation).
 solver::MotionOptions ToMotionOptions(const MotionConfig& config);
-// The arm model options of a configuration (its hand_config file, or the defaults).
+// The arm model options of a configuration (its hand_config file, or the defaults, with
+// prior_covariance over the file's).
 solver::ArmModelOptions ToArmModelOptions(const MotionConfig& config);
 
 // A score's motion as `pianohands motion` makes it: the score's fingers (dropped first under

@@ -195,6 +195,23 @@ TEST(CompareCommand, TheIdentityPriorChangesMethodsCAndDButNotA) {
       EXPECT_FALSE(same) << p;
   }
   EXPECT_NE(testing::ReadFile(dir / "identity/metrics.md").find("identity"), std::string::npos);
+  // `pianohands metrics` scores each motion with the covariance it was made with (its file says
+  // which), so its prior energy is the table's under both, and the two covariances disagree.
+  std::map<std::string, double> energy;
+  for (const char* sigma : {"anatomical", "identity"}) {
+    const fs::path metrics = dir / (std::string(sigma) + ".json");
+    ASSERT_EQ(
+        RunShell("(" + std::string(PH_PIANOHANDS) + " metrics --json " +
+                     (dir / sigma / "Cb/motion.json").string() + " > " + metrics.string() + ")",
+                 log),
+        0)
+        << testing::ReadFile(log);
+    energy[sigma] =
+        nlohmann::json::parse(testing::ReadFile(metrics)).at("mean_prior_energy").get<double>();
+    const double expected = ReadTable(dir / sigma / "metrics.csv").at("Cb").at("prior_energy_mean");
+    EXPECT_NEAR(energy[sigma], expected, 1e-9 * (1 + std::abs(expected))) << sigma;
+  }
+  EXPECT_GT(std::abs(energy["anatomical"] - energy["identity"]), 1e-3);
   fs::remove_all(dir);
 }
 
