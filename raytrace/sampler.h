@@ -72,15 +72,27 @@ inline float ToUnit(uint32_t x) {
 // kStratifiedDimensions on (deep bounces, where stratification no longer shows) are hashed
 // uniform numbers: a fifth of the cost. Everything is inline: the integrator draws about a
 // dozen numbers per path vertex, and a call per number showed in the profile.
+// The scramble seeds of a dimension depend on the pixel alone, not on the sample index, so
+// they are hashed once per pixel (on first use) and reused by its other samples; the
+// numbers are the same as hashing them every time.
 class Sampler {
  public:
   Sampler(uint32_t seed, uint32_t frame) : seed_(HashCombine(Hash32(seed), frame)) {}
 
   // Starts sample `index` of pixel (px, py); the dimension counter goes back to 0.
   void StartPixelSample(int px, int py, uint32_t index) {
-    pixel_seed_ =
+    const uint32_t pixel_seed =
         HashCombine(HashCombine(seed_, static_cast<uint32_t>(px)), static_cast<uint32_t>(py));
+    // The cached seeds are functions of pixel_seed_ only: keep them while it stays the same.
+    if (!has_pixel_ || pixel_seed != pixel_seed_) {
+      pixel_seed_ = pixel_seed;
+      has_pixel_ = true;
+      cached_1d_ = cached_2d_ = 0;
+    }
     index_ = index;
+    // Dimension 0 of Sobol is the index with its bits reversed; the shuffle of every dimension
+    // starts from it.
+    reversed_index_ = sampler_internal::ReverseBits(index_);
     index_seed_ = HashCombine(pixel_seed_, index_);
     dimension_ = 0;
   }
@@ -88,27 +100,38 @@ class Sampler {
   // The next sample in [0, 1).
   float Get1D() {
     using namespace sampler_internal;
-    if (dimension_ >= kStratifiedDimensions) return ToUnit(HashCombine(index_seed_, dimension_++));
+    const uint32_t d = dimension_++;
+    if (d >= kStratifiedDimensions) return ToUnit(HashCombine(index_seed_, d));
+    if (!(cached_1d_ >> d & 1u)) {
+      const uint32_t dim_seed = HashCombine(pixel_seed_, d);
+      seeds_[d].shuffle = dim_seed;
+      seeds_[d].x_1d = Hash32(dim_seed ^ 0xa511e9b3u);
+      cached_1d_ |= 1u << d;
+    }
     // Dimension 0 of Sobol is the index with its bits reversed, so its Owen scramble
     // Reverse(LK(Reverse(Reverse(i)))) simplifies to Reverse(LK(i)).
-    const uint32_t dim_seed = HashCombine(pixel_seed_, dimension_++);
-    const uint32_t shuffled = NestedUniformScramble(index_, dim_seed);
-    return ToUnit(ReverseBits(LaineKarras(shuffled, Hash32(dim_seed ^ 0xa511e9b3u))));
+    return ToUnit(ReverseBits(LaineKarras(Shuffled(seeds_[d].shuffle), seeds_[d].x_1d)));
   }
 
   // The next two dimensions as one stratified 2-D point in [0, 1)².
   Vec2 Get2D() {
     using namespace sampler_internal;
-    if (dimension_ >= kStratifiedDimensions) {
-      const uint32_t d = dimension_;
-      dimension_ += 2;
+    const uint32_t d = dimension_;
+    dimension_ += 2;
+    if (d >= kStratifiedDimensions) {
       return {ToUnit(HashCombine(index_seed_, d)), ToUnit(HashCombine(index_seed_, d + 1))};
     }
-    const uint32_t dim_seed = HashCombine(pixel_seed_, dimension_);
-    dimension_ += 2;
-    const uint32_t shuffled = NestedUniformScramble(index_, dim_seed);
-    const float x = ToUnit(ReverseBits(LaineKarras(shuffled, Hash32(dim_seed ^ 0x63d83595u))));
-    const float y = ToUnit(NestedUniformScramble(Sobol1(shuffled), Hash32(dim_seed ^ 0x9c5f1e2bu)));
+    if (!(cached_2d_ >> d & 1u)) {
+      const uint32_t dim_seed = HashCombine(pixel_seed_, d);
+      seeds_[d].shuffle = dim_seed;
+      seeds_[d].x_2d = Hash32(dim_seed ^ 0x63d83595u);
+      seeds_[d].y_2d = Hash32(dim_seed ^ 0x9c5f1e2bu);
+      cached_2d_ |= 1u << d;
+    }
+    const DimensionSeeds& s = seeds_[d];
+    const uint32_t shuffled = Shuffled(s.shuffle);
+    const float x = ToUnit(ReverseBits(LaineKarras(shuffled, s.x_2d)));
+    const float y = ToUnit(NestedUniformScramble(Sobol1(shuffled), s.y_2d));
     return {x, y};
   }
 
@@ -117,12 +140,28 @@ class Sampler {
   static constexpr uint32_t kStratifiedDimensions = 20;
 
  private:
+  // A dimension's seeds: the index shuffle, and the scrambles of a 1-D or 2-D draw.
+  struct DimensionSeeds {
+    uint32_t shuffle, x_1d, x_2d, y_2d;
+  };
+  // The Owen-scrambled index of this sample for the dimension whose shuffle seed is `seed`:
+  // NestedUniformScramble(index_, seed), with the index's reversal done once per sample.
+  uint32_t Shuffled(uint32_t seed) const {
+    using namespace sampler_internal;
+    return ReverseBits(LaineKarras(reversed_index_, seed));
+  }
+
   uint32_t seed_;
   uint32_t pixel_seed_ = 0;
+  bool has_pixel_ = false;
   uint32_t index_ = 0;
+  uint32_t reversed_index_ = 0;
   // HashCombine(pixel_seed_, index_), the seed of the hashed dimensions, once per sample.
   uint32_t index_seed_ = 0;
   uint32_t dimension_ = 0;
+  // Bit d: seeds_[d] holds the seeds of a 1-D (2-D) draw at dimension d for this pixel.
+  uint32_t cached_1d_ = 0, cached_2d_ = 0;
+  std::array<DimensionSeeds, kStratifiedDimensions> seeds_;
 };
 
 }  // namespace ph::raytrace

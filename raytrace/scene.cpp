@@ -10,19 +10,6 @@
 
 namespace ph::raytrace {
 
-Vec3 OffsetRayOrigin(const Vec3& p, const Vec3& ng_in, const Vec3& dir) {
-  constexpr float kOrigin = 1.0f / 32, kFloatScale = 1.0f / 65536, kIntScale = 256;
-  const Vec3 n = Dot(ng_in, dir) < 0 ? -ng_in : ng_in;
-  Vec3 out;
-  for (int i = 0; i < 3; ++i) {
-    const int of = static_cast<int>(kIntScale * n[i]);
-    const int32_t bits = std::bit_cast<int32_t>(p[i]) + (p[i] < 0 ? -of : of);
-    const float pi = std::bit_cast<float>(bits);
-    out[i] = std::abs(p[i]) < kOrigin ? p[i] + kFloatScale * n[i] : pi;
-  }
-  return out;
-}
-
 namespace {
 
 // Time step k and the fraction f of the way to step k + 1 at `time` in [0, 1] for n steps.

@@ -2,6 +2,8 @@
 // all in world space W (metres, y up), with the Embree BVHs that trace them.
 #pragma once
 
+#include <bit>
+#include <cmath>
 #include <memory>
 #include <optional>
 #include <vector>
@@ -51,7 +53,19 @@ struct SurfaceHit {
 
 // Moves p off its surface along ng (Wächter & Binder, "A Fast and Robust Method for Avoiding
 // Self-Intersection", Ray Tracing Gems, ch. 6): robust at any scale, no epsilons in t.
-Vec3 OffsetRayOrigin(const Vec3& p, const Vec3& ng, const Vec3& dir);
+// Inline: it runs twice per path vertex (shadow ray and continuation).
+inline Vec3 OffsetRayOrigin(const Vec3& p, const Vec3& ng_in, const Vec3& dir) {
+  constexpr float kOrigin = 1.0f / 32, kFloatScale = 1.0f / 65536, kIntScale = 256;
+  const Vec3 n = Dot(ng_in, dir) < 0 ? -ng_in : ng_in;
+  Vec3 out;
+  for (int i = 0; i < 3; ++i) {
+    const int of = static_cast<int>(kIntScale * n[i]);
+    const int32_t bits = std::bit_cast<int32_t>(p[i]) + (p[i] < 0 ? -of : of);
+    const float pi = std::bit_cast<float>(bits);
+    out[i] = std::abs(p[i]) < kOrigin ? p[i] + kFloatScale * n[i] : pi;
+  }
+  return out;
+}
 
 class Scene {
  public:

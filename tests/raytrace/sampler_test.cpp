@@ -38,6 +38,38 @@ TEST(Sampler, SameInputsGiveSameNumbersAndOthersDiffer) {
   EXPECT_NE(va, e.Get1D());
 }
 
+// The sampler keeps a pixel's scramble seeds between its samples: the numbers must not depend
+// on which pixels, samples or mix of 1-D and 2-D draws came before.
+TEST(Sampler, NumbersDoNotDependOnWhatTheSamplerDrewBefore) {
+  // Draw k is 1-D when bit k of `pattern` is set, else 2-D; 24 draws cross the stratified
+  // dimensions into the hashed ones.
+  auto draw = [](Sampler& s, int px, int py, uint32_t index, uint32_t pattern) {
+    std::vector<float> v;
+    s.StartPixelSample(px, py, index);
+    for (int k = 0; k < 24; ++k) {
+      if (pattern >> k & 1u) {
+        v.push_back(s.Get1D());
+      } else {
+        const Vec2 p = s.Get2D();
+        v.push_back(p.x);
+        v.push_back(p.y);
+      }
+    }
+    return v;
+  };
+  constexpr uint32_t kPattern = 0x5a3c96u;
+  Sampler reused(4, 1);
+  for (uint32_t i = 0; i < 8; ++i) {
+    // Another pixel first, with the opposite mix of draws at the same dimensions.
+    draw(reused, 9, 9, i, ~kPattern);
+    Sampler fresh(4, 1);
+    EXPECT_EQ(draw(reused, 3, 4, i, kPattern), draw(fresh, 3, 4, i, kPattern)) << i;
+    // The same pixel again, the other mix, a later sample: as from a fresh sampler.
+    Sampler fresh_other(4, 1);
+    EXPECT_EQ(draw(reused, 3, 4, i + 8, ~kPattern), draw(fresh_other, 3, 4, i + 8, ~kPattern));
+  }
+}
+
 // Every power-of-two prefix of an Owen-scrambled (0,2)-sequence puts exactly one point in
 // each elementary interval: here each of the n columns, n rows and √n×√n squares.
 TEST(Sampler, TwoDimensionalPointsAreStratified) {
