@@ -4,6 +4,8 @@ add_library(ph_raytrace
   bsdf_dielectric.cpp
   bsdf_lobes.cpp
   camera.cpp
+  denoise_atrous.cpp
+  denoise_regression.cpp
   denoiser.cpp
   display.cpp
   distribution.cpp

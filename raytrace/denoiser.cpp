@@ -1,121 +1,130 @@
-// The à-trous passes of the variance-guided denoiser (Schied et al. 2017, eqs. 1–4, 6).
+// The denoiser's stages put together: à-trous alone, or à-trous and regression on two half
+// buffers with a per-pixel choice by cross-validation.
 #include "raytrace/denoiser.h"
 
+#include <Eigen/Dense>
 #include <algorithm>
-#include <cmath>
+#include <array>
 #include <thread>
 
 #include "core/check.h"
 #include "core/error.h"
+#include "raytrace/denoise_atrous.h"
+#include "raytrace/denoise_regression.h"
 
 namespace ph::raytrace {
 namespace {
 
-// The B3-spline taps of one axis (Dammertz et al. 2010).
-constexpr float kTaps[5] = {1.0f / 16, 1.0f / 4, 3.0f / 8, 1.0f / 4, 1.0f / 16};
-// Albedo below this is not divided out: black surfaces carry no irradiance to recover.
-constexpr float kMinAlbedo = 0.02f;
-// Taps weighing less than e^-kMaxExponent are skipped.
-constexpr float kMaxExponent = 16;
+using denoise::Demodulated;
+using denoise::Guide;
 
-// What the edge-stopping functions read of a pixel.
-struct Guide {
-  Vec3 n;
-  Color albedo;
-  float z = 0;
-  float gx = 0, gy = 0;  // |∂z/∂x|, |∂z/∂y| on the pixel's own surface (m per pixel)
-  bool hit = false;
-};
-
-// Runs f(y) for every row, rows split into one contiguous block per thread.
-template <typename F>
-void ForRows(int height, int threads, const F& f) {
-  auto block = [&](int t) {
-    const int y0 = height * t / threads, y1 = height * (t + 1) / threads;
-    for (int y = y0; y < y1; ++y)
-      f(y);
-  };
-  std::vector<std::thread> pool;
-  for (int t = 1; t < threads; ++t)
-    pool.emplace_back(block, t);
-  block(0);
-  for (auto& th : pool)
-    th.join();
-}
-
-std::vector<Guide> MakeGuides(const Film& film) {
-  const int w = film.width, h = film.height;
-  std::vector<Guide> g(film.beauty.size());
-  for (size_t i = 0; i < g.size(); ++i) {
-    g[i].hit = film.depth[i] > 0 || LengthSquared(film.normal[i]) > 0;
-    g[i].n = film.normal[i];
-    g[i].albedo = film.albedo[i];
-    g[i].z = film.depth[i];
-  }
-  // The smaller one-sided difference: at a silhouette, the slope of the pixel's own side.
-  auto slope = [&](size_t i, int x, int y, int dx, int dy) {
-    float best = 1e30f;
-    for (const int s : {-1, 1}) {
-      const int qx = x + s * dx, qy = y + s * dy;
-      if (qx < 0 || qy < 0 || qx >= w || qy >= h) continue;
-      const Guide& q = g[film.Index(qx, qy)];
-      if (q.hit) best = std::min(best, std::abs(q.z - g[i].z));
-    }
-    return best < 1e30f ? best : 0.0f;
-  };
-  for (int y = 0; y < h; ++y) {
+// A separable box mean of radius r, clamped at the borders.
+std::vector<float> BoxMean(const std::vector<float>& in, int w, int h, int r, int threads) {
+  std::vector<float> tmp(in.size()), out(in.size());
+  denoise::ForRows(h, threads, [&](int y) {
     for (int x = 0; x < w; ++x) {
-      const size_t i = film.Index(x, y);
-      if (!g[i].hit) continue;
-      g[i].gx = slope(i, x, y, 1, 0);
-      g[i].gy = slope(i, x, y, 0, 1);
+      double s = 0;
+      const int x0 = std::max(0, x - r), x1 = std::min(w - 1, x + r);
+      for (int qx = x0; qx <= x1; ++qx)
+        s += in[static_cast<size_t>(y) * w + qx];
+      tmp[static_cast<size_t>(y) * w + x] = static_cast<float>(s / (x1 - x0 + 1));
     }
-  }
-  return g;
-}
-
-// Where MinusLogNear1 is accurate enough; below it, std::log.
-constexpr float kSeriesMin = 0.9f;
-
-// −log(c) for c in [0.9, 1] by its series in u = 1 − c: the normal weight c^σ_n without a
-// call to pow (the terms dropped are below 2·10⁻⁶ per unit of σ_n).
-float MinusLogNear1(float c) {
-  const float u = 1 - c;
-  return u * (1 + u * (0.5f + u * (1.0f / 3 + u * 0.25f)));
-}
-
-// Scales down fireflies: pixels whose luminance stands more than k standard deviations above
-// that of their 5×5 neighbourhood while their own noise could explain the step (it is less
-// than 3 of their own standard deviations): one rare path in a few dozen samples. A true
-// highlight stands out by many of its own deviations and stays.
-void ClampFireflies(const Film& film, const std::vector<Guide>& guide, float k,
-                    const std::vector<float>& var, std::vector<Color>* c) {
-  const std::vector<Color> in = *c;
-  const int w = film.width, h = film.height;
-  for (int y = 0; y < h; ++y) {
+  });
+  denoise::ForRows(h, threads, [&](int y) {
+    const int y0 = std::max(0, y - r), y1 = std::min(h - 1, y + r);
     for (int x = 0; x < w; ++x) {
-      const size_t p = film.Index(x, y);
-      double s = 0, s2 = 0;
-      int n = 0;
-      for (int dy = -2; dy <= 2; ++dy) {
-        for (int dx = -2; dx <= 2; ++dx) {
-          const int qx = x + dx, qy = y + dy;
-          if ((dx == 0 && dy == 0) || qx < 0 || qy < 0 || qx >= w || qy >= h) continue;
-          const size_t q = film.Index(qx, qy);
-          if (guide[q].hit != guide[p].hit) continue;
-          const double l = Luminance(in[q]);
-          s += l;
-          s2 += l * l;
-          ++n;
-        }
+      double s = 0;
+      for (int qy = y0; qy <= y1; ++qy)
+        s += tmp[static_cast<size_t>(qy) * w + x];
+      out[static_cast<size_t>(y) * w + x] = static_cast<float>(s / (y1 - y0 + 1));
+    }
+  });
+  return out;
+}
+
+constexpr int kCandidates = 3;  // à-trous, regression, the clamped half itself
+
+// The candidates' outputs on each half (demodulated): [half][candidate][pixel].
+using Candidates = std::array<std::array<std::vector<Color>, kCandidates>, 2>;
+
+// Cross-validated blend (after Bitterli et al. 2016, §4): with the halves A and B independent,
+// B is an unbiased target for any filter F of A alone. In the window of (2s + 1)² pixels about
+// each pixel the affine blend F₀(A) + Σₖ αₖ (Fₖ(A) − F₀(A)) that best fits B in least squares
+// (channels stacked, each term divided by L² + 0.01 as the relative MSE weighs it) gives α;
+// the same with the halves swapped gives α'; the output is the mean of the two blends.
+std::vector<Color> Blend(const Film& film, const std::vector<Guide>& guide,
+                         const std::array<const std::vector<Color>*, 2>& input, const Candidates& f,
+                         const DenoiseOptions& o, int threads) {
+  constexpr int kD = kCandidates - 1;
+  const size_t n = guide.size();
+  std::array<std::vector<Color>, 2> blended;
+  for (int h = 0; h < 2; ++h) {
+    const std::vector<Color>& target = *input[1 - h];
+    // The products of the normal equations, per pixel, then their window means.
+    std::vector<std::vector<float>> g(kD * kD + kD, std::vector<float>(n));
+    for (size_t i = 0; i < n; ++i) {
+      const Color& m = guide[i].demod;
+      const Color base = f[h][0][i] * m;
+      const Color y = IsFinite(target[i]) ? target[i] - base : Color(0);
+      const float l = Luminance(0.5f * (f[0][0][i] + f[1][0][i]) * m);
+      const float wgt = 1 / (l * l + 0.01f);
+      std::array<Color, kD> d;
+      for (int k = 0; k < kD; ++k)
+        d[k] = f[h][k + 1][i] * m - base;
+      for (int j = 0; j < kD; ++j) {
+        for (int k = 0; k < kD; ++k)
+          g[j * kD + k][i] = wgt * Dot(d[j], d[k]);
+        g[kD * kD + j][i] = wgt * Dot(d[j], y);
       }
-      if (n < 4) continue;
-      const float mean = static_cast<float>(s / n);
-      const float sd = static_cast<float>(std::sqrt(std::max(0.0, s2 / n - s * s / n / n)));
-      const float l = Luminance(in[p]), bound = mean + k * sd;
-      if (l > bound && l - mean < 3 * std::sqrt(var[p])) (*c)[p] = in[p] * (bound / l);
     }
+    for (auto& map : g)
+      map = BoxMean(map, film.width, film.height, o.blend_radius, threads);
+    blended[h].resize(n);
+    denoise::ForRows(film.height, threads, [&](int y) {
+      for (size_t i = film.Index(0, y); i < film.Index(0, y + 1); ++i) {
+        Eigen::Matrix<double, kD, kD> a;
+        Eigen::Matrix<double, kD, 1> b;
+        for (int j = 0; j < kD; ++j) {
+          for (int k = 0; k < kD; ++k)
+            a(j, k) = g[j * kD + k][i];
+          b[j] = g[kD * kD + j][i];
+        }
+        // A small ridge: candidates that agree leave α undetermined, and then F₀ stands.
+        a.diagonal().array() += 1e-3 * a.trace() / kD + 1e-20;
+        Eigen::Matrix<double, kD, 1> alpha = a.ldlt().solve(b);
+        if (!alpha.allFinite()) alpha.setZero();
+        // A convex blend: where the candidates nearly agree, α is mostly B's noise, and an
+        // extrapolation would amplify it.
+        alpha = alpha.cwiseMax(0.0).cwiseMin(1.0);
+        Color c = f[h][0][i];
+        for (int k = 0; k < kD; ++k)
+          c += static_cast<float>(alpha[k]) * (f[h][k + 1][i] - f[h][0][i]);
+        blended[h][i] = c;
+      }
+    });
   }
+  std::vector<Color> out(n);
+  for (size_t i = 0; i < n; ++i) {
+    const Color c = 0.5f * (blended[0][i] + blended[1][i]) * guide[i].demod;
+    out[i] = IsFinite(c) ? Max(c, Color(0)) : Color(0);
+  }
+  return out;
+}
+
+std::vector<Color> DenoiseHalves(const Film& film, const std::vector<Guide>& guide,
+                                 const DenoiseOptions& o, int threads) {
+  const std::array<const std::vector<Color>*, 2> input = {&film.beauty_even, &film.beauty_odd};
+  Candidates f;
+  for (int h = 0; h < 2; ++h) {
+    // A half has half the samples: twice the variance of the full pixel's mean.
+    Demodulated d = denoise::Demodulate(guide, *input[h], film.variance, 2);
+    if (o.firefly_sigma > 0) denoise::ClampFireflies(film, guide, o.firefly_sigma, threads, &d);
+    f[h][2] = d.c;
+    denoise::AtrousFilter(film, guide, o, threads, &d);
+    f[h][1] = denoise::RegressionFilter(film, guide, f[h][2], d, o, threads);
+    f[h][0] = std::move(d.c);
+  }
+  return Blend(film, guide, input, f, o, threads);
 }
 
 }  // namespace
@@ -125,119 +134,28 @@ std::vector<Color> Denoise(const Film& film, const DenoiseOptions& o) {
         o.sigma_depth > 0 && o.sigma_albedo > 0 && o.threads >= 0)) {
     throw Error("denoise: levels must lie in [0, 12], the sigmas must be positive");
   }
-  const int w = film.width, h = film.height;
+  if (!(o.regression_radius >= 1 && o.regression_radius <= 16 && o.regression_stride >= 1 &&
+        o.regression_stride <= o.regression_radius && o.regression_bandwidth > 0 &&
+        o.regression_tolerance >= 0 && o.regression_ridge > 0 && o.blend_radius >= 0)) {
+    throw Error(
+        "denoise: the regression needs a radius in [1, 16], a stride in [1, radius], a positive "
+        "bandwidth and ridge, a non-negative tolerance and blend radius");
+  }
   const size_t n = film.beauty.size();
   PH_CHECK(film.variance.size() == n && film.albedo.size() == n && film.depth.size() == n);
   int threads = o.threads > 0 ? o.threads : static_cast<int>(std::thread::hardware_concurrency());
-  threads = std::clamp(threads, 1, std::max(1, h));
+  threads = std::clamp(threads, 1, std::max(1, film.height));
 
-  // Demodulate: divide the albedo out of the beauty and of its variance.
-  const std::vector<Guide> guide = MakeGuides(film);
-  std::vector<Color> demod(n), c(n), c_next(n);
-  std::vector<float> var(n), var_next(n);
-  const Color lw(0.2126f, 0.7152f, 0.0722f);
-  for (size_t i = 0; i < n; ++i) {
-    // Samples that saw the background count as albedo 1 (nothing is divided out of them),
-    // so a silhouette pixel's sky does not blow up by the object's small albedo.
-    const float missed = film.coverage.size() == n ? 1 - film.coverage[i] : 0;
-    demod[i] = guide[i].hit ? Max(film.albedo[i] + Color(missed), Color(kMinAlbedo)) : Color(1);
-    const Color v = IsFinite(film.variance[i]) ? film.variance[i] : Color(0);
-    c[i] = IsFinite(film.beauty[i]) ? Max(film.beauty[i], Color(0)) / demod[i] : Color(0);
-    var[i] = Dot(lw * lw, v / (demod[i] * demod[i]));
+  const std::vector<Guide> guide = denoise::MakeGuides(film);
+  if (o.regression && film.beauty_even.size() == n && film.beauty_odd.size() == n) {
+    return DenoiseHalves(film, guide, o, threads);
   }
-
-  if (o.firefly_sigma > 0) ClampFireflies(film, guide, o.firefly_sigma, var, &c);
-
-  std::vector<float> lum(n);
-  for (int level = 0; level < o.levels; ++level) {
-    const int step = 1 << level;
-    // The luminance the edge-stopping compares, blurred 3×3 so that the noise of one pixel
-    // does not read as an edge (its deviation drops to 3/8 of the pixel's).
-    ForRows(h, threads, [&](int y) {
-      for (int x = 0; x < w; ++x) {
-        const size_t p = film.Index(x, y);
-        float sum = 0, wsum = 0;
-        for (int dy = -1; dy <= 1; ++dy) {
-          for (int dx = -1; dx <= 1; ++dx) {
-            const int qx = x + dx, qy = y + dy;
-            if (qx < 0 || qy < 0 || qx >= w || qy >= h) continue;
-            const size_t q = film.Index(qx, qy);
-            if (guide[q].hit != guide[p].hit) continue;
-            const float k = (dx == 0 ? 0.5f : 0.25f) * (dy == 0 ? 0.5f : 0.25f);
-            sum += k * Luminance(c[q]);
-            wsum += k;
-          }
-        }
-        lum[p] = sum / wsum;
-      }
-    });
-    constexpr float lum_sd_scale = 0.375f;  // √(Σ k²) of the 3×3 kernel
-    ForRows(h, threads, [&](int y) {
-      for (int x = 0; x < w; ++x) {
-        const size_t p = film.Index(x, y);
-        const Guide& gp = guide[p];
-        const float lp = lum[p];
-        // The noise level of the luminance: the variance blurred 3×3 (eq. 5's g_3×3).
-        float gv = 0, gw = 0;
-        for (int dy = -1; dy <= 1; ++dy) {
-          for (int dx = -1; dx <= 1; ++dx) {
-            const int qx = x + dx, qy = y + dy;
-            if (qx < 0 || qy < 0 || qx >= w || qy >= h) continue;
-            const float k = (dx == 0 ? 0.5f : 0.25f) * (dy == 0 ? 0.5f : 0.25f);
-            gv += k * var[film.Index(qx, qy)];
-            gw += k;
-          }
-        }
-        const float inv_l = 1 / (o.sigma_luminance * lum_sd_scale * std::sqrt(gv / gw) + 1e-10f);
-        Color sum_c(0);
-        float sum_w = 0, sum_v = 0;
-        for (int dy = -2; dy <= 2; ++dy) {
-          const int qy = y + dy * step;
-          if (qy < 0 || qy >= h) continue;
-          for (int dx = -2; dx <= 2; ++dx) {
-            const int qx = x + dx * step;
-            if (qx < 0 || qx >= w) continue;
-            const size_t q = film.Index(qx, qy);
-            const Guide& gq = guide[q];
-            float weight = kTaps[dx + 2] * kTaps[dy + 2];
-            if (q != p) {
-              if (gp.hit != gq.hit) continue;
-              // Eqs. 3, 4 and 5: depth, normal and luminance, plus an albedo term, as one
-              // exponent.
-              float e = std::abs(lp - lum[q]) * inv_l;
-              if (gp.hit) {
-                const float cos_n = std::min(Dot(gp.n, gq.n), 1.0f);
-                if (o.sigma_normal > 0) {
-                  if (cos_n <= 0) continue;
-                  e += o.sigma_normal *
-                       (cos_n >= kSeriesMin ? MinusLogNear1(cos_n) : -std::log(cos_n));
-                }
-                const float expected_dz =
-                    o.sigma_depth * (gp.gx * std::abs(dx * step) + gp.gy * std::abs(dy * step));
-                e += std::abs(gp.z - gq.z) / (expected_dz + 1e-3f * gp.z + 1e-6f);
-                e += MaxComponent(Abs(gp.albedo - gq.albedo)) / o.sigma_albedo;
-              }
-              if (e > kMaxExponent) continue;
-              weight *= std::exp(-e);
-            }
-            sum_w += weight;
-            sum_c += weight * c[q];
-            sum_v += weight * weight * var[q];
-          }
-        }
-        // The centre tap always counts, so sum_w > 0. Eq. 6 carries the variance along.
-        c_next[p] = sum_c / sum_w;
-        var_next[p] = sum_v / (sum_w * sum_w);
-      }
-    });
-    c.swap(c_next);
-    var.swap(var_next);
-  }
-
-  // Remodulate.
+  Demodulated d = denoise::Demodulate(guide, film.beauty, film.variance, 1);
+  if (o.firefly_sigma > 0) denoise::ClampFireflies(film, guide, o.firefly_sigma, threads, &d);
+  denoise::AtrousFilter(film, guide, o, threads, &d);
   std::vector<Color> out(n);
   for (size_t i = 0; i < n; ++i)
-    out[i] = c[i] * demod[i];
+    out[i] = d.c[i] * guide[i].demod;
   return out;
 }
 

@@ -1,5 +1,6 @@
-// An edge-avoiding à-trous wavelet denoiser for the film's beauty, guided by the albedo,
-// normal and depth AOVs and by the film's per-pixel variance (SVGF without the temporal part).
+// The film's denoiser: an edge-avoiding à-trous wavelet filter guided by the albedo, normal and
+// depth AOVs and the per-pixel variance (SVGF without the temporal part), and, on films with
+// half buffers, a feature regression and a cross-validated blend of the two (after NFOR).
 #pragma once
 
 #include <vector>
@@ -21,15 +22,29 @@ struct DenoiseOptions {
   float sigma_normal = 64;    // σ_n: the weight is max(0, n_p·n_q)^σ_n
   float sigma_depth = 3;      // σ_z: depth steps, in units of the local depth gradient
   float sigma_albedo = 0.1f;  // albedo steps (largest channel difference) that weigh e^-1
-  // Fireflies (see ClampFireflies in denoiser.cpp) are scaled down to this many standard
+  // Fireflies (see ClampFireflies in denoise_atrous.h) are scaled down to this many standard
   // deviations above their neighbourhood; 0 keeps them.
   float firefly_sigma = 2;
-  int threads = 0;  // 0: all cores; the result does not depend on it
+  // The regression stage, when the film has its two half buffers (Film::beauty_even/odd):
+  // each half is filtered alone, by the à-trous passes and by a first-order regression on the
+  // features guided by them (raytrace/denoise_regression.h), and the two filters and the
+  // half itself are blended per pixel with weights fitted against the other half
+  // (cross-validation as in Bitterli et al. 2016, §4; see Blend in denoiser.cpp); the output
+  // is the mean of the two halves' blends.
+  bool regression = true;
+  int regression_radius = 5;          // r: windows of (2r + 1)² pixels
+  int regression_stride = 2;          // a window every this many pixels (1 .. r)
+  float regression_bandwidth = 2;     // guide differences, in its standard deviations
+  float regression_tolerance = 0.2f;  // guide differences relative to its luminance
+  float regression_ridge = 1e-4f;     // λ, per unit of the summed weights
+  int blend_radius = 4;               // s: the blend is fitted in windows of (2s + 1)² pixels
+  int threads = 0;                    // 0: all cores; the result does not depend on it
 };
 
 // Returns the denoised beauty (linear RGB, rows from the top, film.width × film.height).
-// Reads film.beauty, variance, albedo, normal and depth; pixels that saw nothing (depth 0
-// and a zero normal) are filtered only with each other. Throws ph::Error on bad options.
+// Reads film.beauty, variance, albedo, normal, depth, coverage and the half buffers when
+// present; pixels that saw nothing (depth 0 and a zero normal) are filtered only with each
+// other. Throws ph::Error on bad options.
 std::vector<Color> Denoise(const Film& film, const DenoiseOptions& options = {});
 
 }  // namespace ph::raytrace

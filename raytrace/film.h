@@ -50,6 +50,11 @@ struct Film {
   std::vector<float> sample_count;
   std::vector<float> coverage;
   std::vector<Color> denoised;
+  // The means of each pixel's even- and odd-numbered samples: two independent half-sample
+  // estimates of the beauty (linear RGB), for the denoiser's cross-validation (Bitterli et al.
+  // 2016, §4). Render fills them (with one sample a pixel both hold the beauty); they stay
+  // empty in a film made otherwise, and the denoiser then filters the beauty alone.
+  std::vector<Color> beauty_even, beauty_odd;
 
   Film(int w, int h);
   size_t Index(int x, int y) const { return static_cast<size_t>(y) * width + x; }

@@ -25,6 +25,9 @@ struct PixelSums {
   double depth = 0;
   int hits = 0, samples = 0;
   int object = -1, material = -1;
+  // Sums and counts of the even- and odd-numbered samples (the film's two half buffers).
+  Color half_sum[2] = {Color(0), Color(0)};
+  int half_samples[2] = {0, 0};
 };
 
 // Adds samples [begin, end) of pixel (x, y) to *p: sample i is the same in any pass.
@@ -40,11 +43,13 @@ void SamplePixel(const Scene& scene, const Camera& camera, const Filter& filter,
     // Without motion blur the frame's time is the middle of a centred shutter, else its start.
     ray.time = o.shutter.enabled ? sampler.Get1D() : (o.shutter.centred ? 0.5f : 0.0f);
     FirstHit first;
+    ++p->half_samples[i & 1];
     const Color l = TracePath(scene, ray, sampler, o.path, &first, &work->rays);
     if (IsFinite(l)) {
       const Color v = Max(l, Color(0));
       p->sum += v;
       p->sum_sq += v * v;
+      p->half_sum[i & 1] += v;
     } else {
       ++work->non_finite;
     }
@@ -77,6 +82,11 @@ void Resolve(const PixelSums& p, size_t idx, Film* film) {
       p.samples > 1 ? Max(p.sum_sq - p.sum * p.sum * inv, Color(0)) * (inv / (n - 1)) : Color(0);
   film->sample_count[idx] = n;
   film->coverage[idx] = static_cast<float>(p.hits) * inv;
+  for (int h = 0; h < 2; ++h) {
+    std::vector<Color>& half = h == 0 ? film->beauty_even : film->beauty_odd;
+    half[idx] = p.half_samples[h] > 0 ? p.half_sum[h] / static_cast<float>(p.half_samples[h])
+                                      : film->beauty[idx];
+  }
 }
 
 // The relative error of each pixel's luminance, σ_mean / (L + floor).
@@ -136,6 +146,8 @@ Film Render(const Scene& scene, const Camera& camera, const RenderOptions& o, Re
   const auto start = std::chrono::steady_clock::now();
 
   Film film(o.width, o.height);
+  film.beauty_even.assign(film.beauty.size(), Color(0));
+  film.beauty_odd.assign(film.beauty.size(), Color(0));
   const int tiles_x = (o.width + o.tile_px - 1) / o.tile_px;
   const int tiles_y = (o.height + o.tile_px - 1) / o.tile_px;
   const int num_tiles = tiles_x * tiles_y;

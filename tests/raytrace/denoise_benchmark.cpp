@@ -1,5 +1,5 @@
 // Measures raw, adaptive and denoised renders of the denoiser scene against a high-spp
-// reference: relative MSE, SSIM and time, and the denoiser's time on a 1920×1080 film.
+// reference: relative MSE, SSIM and CPU time, and the denoiser's time on a 1920×1080 film.
 // Usage: raytrace_denoise_benchmark [--size W H] [--ref-spp N] [--out DIR]
 #include <chrono>
 #include <cmath>
@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include "raytrace/denoise_atrous.h"
+#include "raytrace/denoise_regression.h"
 #include "raytrace/denoiser.h"
 #include "raytrace/display.h"
 #include "raytrace/image_io.h"
@@ -23,6 +25,12 @@ namespace fs = std::filesystem;
 
 double Seconds(std::chrono::steady_clock::time_point since) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
+}
+
+// CPU seconds (user + system, all threads) of this process since `since`: the machine is
+// shared, so wall time is not the render's cost.
+double CpuSeconds(std::clock_t since) {
+  return static_cast<double>(std::clock() - since) / CLOCKS_PER_SEC;
 }
 
 // Relative MSE (Rousselle et al. 2011): (x − r)² / (r² + 0.01), over pixels and channels.
@@ -81,7 +89,7 @@ double Ssim(const std::vector<Color>& x, const std::vector<Color>& r, int w, int
 struct Setup {
   int width = 320, height = 240, ref_spp = 8192;
   fs::path out = "denoise_benchmark";
-  bool quick = false;    // only 64 spp, raw and denoised
+  bool quick = false;    // only raw 64 spp and adaptive 0.10, raw and denoised
   bool hd_only = false;  // only the denoiser's time on a 1920×1080 film
 };
 
@@ -97,6 +105,8 @@ RenderOptions Options(const Setup& s, int spp) {
 
 // The material ids of the film, for the error by material (-1: background).
 std::vector<float> g_material;
+const Scene* g_scene = nullptr;
+const Camera* g_camera = nullptr;
 
 void Report(const char* name, const std::vector<Color>& img, const std::vector<Color>& ref,
             const Setup& s, double seconds, double mean_spp) {
@@ -125,7 +135,57 @@ DenoiseOptions Tuned() {
     std::sscanf(e, "%d %f %f %f %f %f", &d.levels, &d.sigma_luminance, &d.sigma_normal,
                 &d.sigma_depth, &d.sigma_albedo, &d.firefly_sigma);
   }
+  // PH_REG="radius stride bandwidth tolerance ridge blend_radius"
+  if (const char* e = std::getenv("PH_REG")) {
+    std::sscanf(e, "%d %d %f %f %f %d", &d.regression_radius, &d.regression_stride,
+                &d.regression_bandwidth, &d.regression_tolerance, &d.regression_ridge,
+                &d.blend_radius);
+  }
   return d;
+}
+
+// The stages of the denoiser one by one on `film` (PH_STAGES set): à-trous on the full
+// beauty, à-trous and regression on each half (averaged), and the per-pixel oracle of the two.
+void Stages(const Film& film, const std::vector<Color>& ref, const Setup& s) {
+  DenoiseOptions o = Tuned();
+  const auto guide = denoise::MakeGuides(film);
+  DenoiseOptions full = o;
+  full.regression = false;
+  Report("  stage: a-trous on the full beauty", Denoise(film, full), ref, s, 0, 0);
+  std::vector<Color> at(film.beauty.size(), Color(0)), re(at), oracle(at);
+  for (const auto* half : {&film.beauty_even, &film.beauty_odd}) {
+    denoise::Demodulated d = denoise::Demodulate(guide, *half, film.variance, 2);
+    denoise::ClampFireflies(film, guide, o.firefly_sigma, 2, &d);
+    const auto clamped = d.c;
+    denoise::AtrousFilter(film, guide, o, 2, &d);
+    const auto r = denoise::RegressionFilter(film, guide, clamped, d, o, 2);
+    for (size_t i = 0; i < at.size(); ++i) {
+      at[i] += 0.5f * d.c[i] * guide[i].demod;
+      re[i] += 0.5f * r[i] * guide[i].demod;
+    }
+  }
+  for (size_t i = 0; i < at.size(); ++i) {
+    const Color da = at[i] - ref[i], dr = re[i] - ref[i];
+    oracle[i] = Dot(da, da) < Dot(dr, dr) ? at[i] : re[i];
+  }
+  Report("  stage: a-trous on halves", at, ref, s, 0, 0);
+  Report("  stage: regression on halves", re, ref, s, 0, 0);
+  Report("  stage: per-pixel oracle of the two", oracle, ref, s, 0, 0);
+  if (g_scene && std::getenv("PH_HI_ALBEDO")) {
+    RenderOptions ho = Options(s, 1024);
+    ho.path.max_depth = 2;
+    const Film hi = Render(*g_scene, *g_camera, ho);
+    Film f = film;
+    f.albedo = hi.albedo;
+    f.normal = hi.normal;
+    f.depth = hi.depth;
+    f.coverage = hi.coverage;
+    auto out = Denoise(film, o);
+    const auto g_lo = denoise::MakeGuides(film), g_hi = denoise::MakeGuides(f);
+    for (size_t i = 0; i < out.size(); ++i)
+      out[i] = out[i] * g_hi[i].demod / g_lo[i].demod;
+    Report("  stage: remodulated by 1024-spp AOVs", out, ref, s, 0, 0);
+  }
 }
 
 void WritePreview(const Setup& s, const std::string& name, const std::vector<Color>& img) {
@@ -181,6 +241,8 @@ int Main(int argc, char** argv) {
   testing::BuildDenoiseScene(&scene);
   scene.Commit();
   const Camera camera(testing::DenoiseSceneCamera(), s.width, s.height);
+  g_scene = &scene;
+  g_camera = &camera;
 
   if (s.hd_only) return DenoiseHd(s, scene);
   // The reference, cached: it is the expensive part.
@@ -203,40 +265,43 @@ int Main(int argc, char** argv) {
   WritePreview(s, "reference", ref);
 
   std::printf("%dx%d, reference %d spp, 2 threads\n", s.width, s.height, s.ref_spp);
-  std::printf("%-34s %8s %9s %11s %8s\n", "run", "mean spp", "seconds", "relMSE", "SSIM");
+  std::printf("%-34s %8s %9s %11s %8s\n", "run", "mean spp", "CPU s", "relMSE", "SSIM");
   for (const int spp : s.quick ? std::vector<int>{64} : std::vector<int>{16, 64, 256, 1024}) {
     RenderStats st;
+    const std::clock_t cpu = std::clock();
     Film film = Render(scene, camera, Options(s, spp), &st);
+    const double render_cpu = CpuSeconds(cpu);
     g_material = film.material_id;
-    Report(("raw " + std::to_string(spp) + " spp").c_str(), film.beauty, ref, s, st.seconds,
+    Report(("raw " + std::to_string(spp) + " spp").c_str(), film.beauty, ref, s, render_cpu,
            st.mean_spp);
     WritePreview(s, "raw_" + std::to_string(spp), film.beauty);
-    const auto t = std::chrono::steady_clock::now();
     film.denoised = Denoise(film, Tuned());
-    const double dt = Seconds(t);
     Report(("raw " + std::to_string(spp) + " spp + denoised").c_str(), film.denoised, ref, s,
-           st.seconds + dt, st.mean_spp);
+           CpuSeconds(cpu), st.mean_spp);
+    if (std::getenv("PH_STAGES")) Stages(film, ref, s);
     WritePreview(s, "denoised_" + std::to_string(spp), film.denoised);
   }
-  if (s.quick) return 0;
-  for (const float target : {0.1f, 0.05f, 0.03f}) {
+  for (const float target :
+       s.quick ? std::vector<float>{0.1f} : std::vector<float>{0.1f, 0.08f, 0.05f, 0.03f}) {
     RenderOptions o = Options(s, 1024);
     o.adaptive.enabled = true;
     o.adaptive.min_spp = 16;
     o.adaptive.target_relative_error = target;
     RenderStats st;
+    const std::clock_t cpu = std::clock();
     Film film = Render(scene, camera, o, &st);
+    const double render_cpu = CpuSeconds(cpu);
     char name[64];
     std::snprintf(name, sizeof name, "adaptive %.2f (16..1024)", target);
-    Report(name, film.beauty, ref, s, st.seconds, st.mean_spp);
-    const auto t = std::chrono::steady_clock::now();
+    Report(name, film.beauty, ref, s, render_cpu, st.mean_spp);
     film.denoised = Denoise(film, Tuned());
-    const double dt = Seconds(t);
     std::snprintf(name, sizeof name, "adaptive %.2f + denoised", target);
-    Report(name, film.denoised, ref, s, st.seconds + dt, st.mean_spp);
+    Report(name, film.denoised, ref, s, CpuSeconds(cpu), st.mean_spp);
+    if (std::getenv("PH_STAGES")) Stages(film, ref, s);
     std::snprintf(name, sizeof name, "adaptive_%.2f_denoised", target);
     WritePreview(s, name, film.denoised);
   }
+  if (s.quick) return 0;
 
   return DenoiseHd(s, scene);
 }

@@ -9,6 +9,7 @@
 #include <cstring>
 #include <filesystem>
 #include <functional>
+#include <limits>
 
 #include "core/error.h"
 #include "raytrace/image_io.h"
@@ -32,22 +33,42 @@ struct Synthetic {
   std::vector<Color> truth;
 };
 
+// With `halves`, the film also has the two half buffers the renderer writes (each with √2
+// times the noise, the beauty their mean), and the denoiser takes its regression path.
 Synthetic Make(const std::function<Color(int, int)>& albedo,
                const std::function<Color(int, int)>& irradiance,
-               const std::function<Vec3(int, int)>& normal, float sigma) {
+               const std::function<Vec3(int, int)>& normal, float sigma, bool halves = false) {
   Synthetic s;
-  s.truth.resize(s.film.beauty.size());
+  const size_t n = s.film.beauty.size();
+  s.truth.resize(n);
+  if (halves) {
+    s.film.beauty_even.resize(n);
+    s.film.beauty_odd.resize(n);
+  }
   for (int y = 0; y < kSize; ++y) {
     for (int x = 0; x < kSize; ++x) {
       const size_t i = s.film.Index(x, y);
       s.film.albedo[i] = albedo(x, y);
       s.film.normal[i] = normal(x, y);
       s.film.depth[i] = 2;
+      s.film.coverage[i] = 1;
       s.truth[i] = albedo(x, y) * irradiance(x, y);
-      Color noisy;
-      for (int c = 0; c < 3; ++c)
-        noisy[c] = s.truth[i][c] + Noise(static_cast<uint32_t>(i), c, sigma);
+      const uint32_t id = static_cast<uint32_t>(i);
+      Color noisy, even, odd;
+      for (int c = 0; c < 3; ++c) {
+        if (halves) {
+          even[c] = s.truth[i][c] + Noise(id, c, sigma * std::sqrt(2.0f));
+          odd[c] = s.truth[i][c] + Noise(id, c + 3, sigma * std::sqrt(2.0f));
+          noisy[c] = 0.5f * (even[c] + odd[c]);
+        } else {
+          noisy[c] = s.truth[i][c] + Noise(id, c, sigma);
+        }
+      }
       s.film.beauty[i] = noisy;
+      if (halves) {
+        s.film.beauty_even[i] = even;
+        s.film.beauty_odd[i] = odd;
+      }
       s.film.variance[i] = Color(sigma * sigma);
     }
   }
@@ -65,40 +86,55 @@ double Mse(const std::vector<Color>& a, const std::vector<Color>& b) {
 
 const auto kUp = [](int, int) { return Vec3(0, 0, 1); };
 
+// The paths of the denoiser: the à-trous passes on the beauty alone, and the à-trous +
+// regression blend on the two half buffers.
+constexpr bool kPaths[] = {false, true};
+
 TEST(Denoiser, RemovesNoiseOnAFlatSurface) {
-  const Synthetic s = Make([](int, int) { return Color(0.6f); },
-                           [](int, int) { return Color(0.8f, 0.7f, 0.5f); }, kUp, 0.1f);
-  const auto out = Denoise(s.film);
-  const double before = Mse(s.film.beauty, s.truth), after = Mse(out, s.truth);
-  EXPECT_NEAR(before, 0.01, 0.001);
-  // The 125-pixel footprint averages hundreds of pixels; a factor of 50 is a loose bound.
-  EXPECT_LT(after, before / 50) << before << " -> " << after;
+  for (const bool halves : kPaths) {
+    SCOPED_TRACE(halves ? "half buffers" : "beauty alone");
+    const Synthetic s = Make([](int, int) { return Color(0.6f); },
+                             [](int, int) { return Color(0.8f, 0.7f, 0.5f); }, kUp, 0.1f, halves);
+    const auto out = Denoise(s.film);
+    const double before = Mse(s.film.beauty, s.truth), after = Mse(out, s.truth);
+    EXPECT_NEAR(before, 0.01, 0.001);
+    // The à-trous footprint of 125 pixels averages hundreds of pixels, the regression's
+    // windows (11 px, a centre every 2) 121 pixels for 11 unknowns, several windows a
+    // pixel: a factor of 50 (30 from the regression) is a loose bound of both.
+    EXPECT_LT(after, before / (halves ? 30 : 50)) << before << " -> " << after;
+  }
 }
 
 TEST(Denoiser, KeepsAlbedoEdgesSharp) {
   // A black key beside a white one: albedo 0.05 | 0.8 at x = 32, the same light on both.
-  const Synthetic s = Make([](int x, int) { return Color(x < kSize / 2 ? 0.05f : 0.8f); },
-                           [](int, int) { return Color(1); }, kUp, 0.05f);
-  const auto out = Denoise(s.film);
-  for (int y = 0; y < kSize; ++y) {
-    for (const int x : {kSize / 2 - 1, kSize / 2}) {
-      const size_t i = s.film.Index(x, y);
-      EXPECT_NEAR(out[i].y, s.truth[i].y, 0.03) << x << ", " << y;
+  for (const bool halves : kPaths) {
+    SCOPED_TRACE(halves ? "half buffers" : "beauty alone");
+    const Synthetic s = Make([](int x, int) { return Color(x < kSize / 2 ? 0.05f : 0.8f); },
+                             [](int, int) { return Color(1); }, kUp, 0.05f, halves);
+    const auto out = Denoise(s.film);
+    for (int y = 0; y < kSize; ++y) {
+      for (const int x : {kSize / 2 - 1, kSize / 2}) {
+        const size_t i = s.film.Index(x, y);
+        EXPECT_NEAR(out[i].y, s.truth[i].y, 0.03) << x << ", " << y;
+      }
     }
   }
 }
 
 TEST(Denoiser, KeepsIrradianceEdgesAtNormalChanges) {
   // A fold: the left half faces the light (irradiance 1), the right half does not (0.1).
-  const Synthetic s =
-      Make([](int, int) { return Color(0.5f); },
-           [](int x, int) { return Color(x < kSize / 2 ? 1.0f : 0.1f); },
-           [](int x, int) { return x < kSize / 2 ? Vec3(0, 0, 1) : Vec3(1, 0, 0); }, 0.05f);
-  const auto out = Denoise(s.film);
-  for (int y = 0; y < kSize; ++y) {
-    for (const int x : {kSize / 2 - 1, kSize / 2}) {
-      const size_t i = s.film.Index(x, y);
-      EXPECT_NEAR(out[i].x, s.truth[i].x, 0.03) << x << ", " << y;
+  for (const bool halves : kPaths) {
+    SCOPED_TRACE(halves ? "half buffers" : "beauty alone");
+    const Synthetic s = Make(
+        [](int, int) { return Color(0.5f); },
+        [](int x, int) { return Color(x < kSize / 2 ? 1.0f : 0.1f); },
+        [](int x, int) { return x < kSize / 2 ? Vec3(0, 0, 1) : Vec3(1, 0, 0); }, 0.05f, halves);
+    const auto out = Denoise(s.film);
+    for (int y = 0; y < kSize; ++y) {
+      for (const int x : {kSize / 2 - 1, kSize / 2}) {
+        const size_t i = s.film.Index(x, y);
+        EXPECT_NEAR(out[i].x, s.truth[i].x, 0.03) << x << ", " << y;
+      }
     }
   }
 }
@@ -106,43 +142,85 @@ TEST(Denoiser, KeepsIrradianceEdgesAtNormalChanges) {
 TEST(Denoiser, KeepsAHighlightThatTheNoiseCannotExplain) {
   // A 2×2 specular highlight 20 noise deviations above the surface around it.
   auto bright = [](int x, int y) { return x / 2 == 16 && y / 2 == 16; };
-  const Synthetic s =
-      Make([](int, int) { return Color(0.5f); },
-           [&](int x, int y) { return Color(bright(x, y) ? 2.0f : 0.2f); }, kUp, 0.05f);
-  const auto out = Denoise(s.film);
-  const size_t i = s.film.Index(32, 32), j = s.film.Index(36, 32);
-  EXPECT_NEAR(out[i].x, s.truth[i].x, 0.1 * s.truth[i].x);
-  EXPECT_NEAR(out[j].x, s.truth[j].x, 0.02);
+  for (const bool halves : kPaths) {
+    SCOPED_TRACE(halves ? "half buffers" : "beauty alone");
+    const Synthetic s =
+        Make([](int, int) { return Color(0.5f); },
+             [&](int x, int y) { return Color(bright(x, y) ? 2.0f : 0.2f); }, kUp, 0.05f, halves);
+    const auto out = Denoise(s.film);
+    const size_t i = s.film.Index(32, 32), j = s.film.Index(36, 32);
+    EXPECT_NEAR(out[i].x, s.truth[i].x, 0.1 * s.truth[i].x);
+    EXPECT_NEAR(out[j].x, s.truth[j].x, 0.02);
+  }
 }
 
 TEST(Denoiser, ANoiselessImageIsUnchanged) {
-  const Synthetic s =
-      Make([](int x, int) { return Color(0.2f + 0.01f * x); },
-           [](int x, int y) { return Color(((x / 8 + y / 8) % 2) ? 1.0f : 0.3f); }, kUp, 0);
+  for (const bool halves : kPaths) {
+    SCOPED_TRACE(halves ? "half buffers" : "beauty alone");
+    const Synthetic s = Make(
+        [](int x, int) { return Color(0.2f + 0.01f * x); },
+        [](int x, int y) { return Color(((x / 8 + y / 8) % 2) ? 1.0f : 0.3f); }, kUp, 0, halves);
+    const auto out = Denoise(s.film);
+    EXPECT_LT(Mse(out, s.truth), 1e-12);
+  }
+}
+
+TEST(Denoiser, TheRegressionRecoversAHalfCoveredSilhouette) {
+  // A bright object (albedo 0.8, irradiance 1) in front of a dark one (albedo 0.2,
+  // irradiance 0.5) whose edge column x = 32 is half covered: its albedo, coverage and
+  // beauty are the means of the two sides. The regression models the mixed pixel as a linear
+  // function of the features, so the denoised edge stays within the noise's 1/4 of truth.
+  Synthetic s = Make([](int x, int) { return Color(x < 32    ? 0.8f
+                                                   : x == 32 ? 0.5f
+                                                             : 0.2f); },
+                     [](int x, int) {
+                       return Color(x < 32 ? 1.0f : x == 32 ? 0.65f : 0.5f);
+                     },
+                     kUp, 0.05f, true);
+  for (int y = 0; y < kSize; ++y) {
+    for (int x = 32; x < kSize; ++x)
+      s.film.depth[s.film.Index(x, y)] = x == 32 ? 2.5f : 3;
+  }
   const auto out = Denoise(s.film);
-  EXPECT_LT(Mse(out, s.truth), 1e-12);
+  double before = 0, after = 0;
+  for (int y = 0; y < kSize; ++y) {
+    const size_t i = s.film.Index(32, y);
+    before += (s.film.beauty[i].x - s.truth[i].x) * (s.film.beauty[i].x - s.truth[i].x);
+    after += (out[i].x - s.truth[i].x) * (out[i].x - s.truth[i].x);
+  }
+  EXPECT_LT(after, before / 4) << before / kSize << " -> " << after / kSize;
 }
 
 TEST(Denoiser, SameBytesAtAnyThreadCountAndNoNaN) {
-  Synthetic s =
-      Make([](int, int) { return Color(0.5f); }, [](int, int) { return Color(1); }, kUp, 0.2f);
-  // Background (nothing hit), a NaN sample and a black albedo must not poison anything.
-  for (int x = 0; x < kSize; ++x) {
-    const size_t i = s.film.Index(x, 0);
-    s.film.depth[i] = 0;
-    s.film.normal[i] = Vec3(0);
-    s.film.albedo[i] = Color(0);
+  for (const bool halves : kPaths) {
+    SCOPED_TRACE(halves ? "half buffers" : "beauty alone");
+    Synthetic s = Make([](int, int) { return Color(0.5f); }, [](int, int) { return Color(1); }, kUp,
+                       0.2f, halves);
+    // Background (nothing hit), a NaN sample and a black albedo must not poison anything.
+    for (int x = 0; x < kSize; ++x) {
+      const size_t i = s.film.Index(x, 0);
+      s.film.depth[i] = 0;
+      s.film.normal[i] = Vec3(0);
+      s.film.albedo[i] = Color(0);
+      s.film.coverage[i] = 0;
+    }
+    s.film.beauty[s.film.Index(5, 5)] = Color(std::nanf(""));
+    if (halves) {
+      s.film.beauty_even[s.film.Index(5, 5)] = Color(std::nanf(""));
+      s.film.beauty_odd[s.film.Index(7, 5)] = Color(std::numeric_limits<float>::infinity());
+      s.film.variance[s.film.Index(7, 5)] = Color(std::nanf(""));
+    }
+    s.film.albedo[s.film.Index(9, 9)] = Color(0);
+    DenoiseOptions one, two;
+    one.threads = 1;
+    two.threads = 2;
+    const auto a = Denoise(s.film, one), b = Denoise(s.film, two), again = Denoise(s.film, two);
+    ASSERT_EQ(a.size(), b.size());
+    EXPECT_EQ(std::memcmp(a.data(), b.data(), a.size() * sizeof(Color)), 0);
+    EXPECT_EQ(std::memcmp(b.data(), again.data(), b.size() * sizeof(Color)), 0);
+    for (const Color& c : a)
+      ASSERT_TRUE(IsFinite(c));
   }
-  s.film.beauty[s.film.Index(5, 5)] = Color(std::nanf(""));
-  s.film.albedo[s.film.Index(9, 9)] = Color(0);
-  DenoiseOptions one, two;
-  one.threads = 1;
-  two.threads = 2;
-  const auto a = Denoise(s.film, one), b = Denoise(s.film, two);
-  ASSERT_EQ(a.size(), b.size());
-  EXPECT_EQ(std::memcmp(a.data(), b.data(), a.size() * sizeof(Color)), 0);
-  for (const Color& c : a)
-    ASSERT_TRUE(IsFinite(c));
 }
 
 TEST(Denoiser, BadOptionsAreErrors) {
@@ -152,6 +230,12 @@ TEST(Denoiser, BadOptionsAreErrors) {
   EXPECT_THROW(Denoise(film, o), Error);
   o = {};
   o.sigma_luminance = 0;
+  EXPECT_THROW(Denoise(film, o), Error);
+  o = {};
+  o.regression_stride = o.regression_radius + 1;
+  EXPECT_THROW(Denoise(film, o), Error);
+  o = {};
+  o.regression_ridge = 0;
   EXPECT_THROW(Denoise(film, o), Error);
 }
 
