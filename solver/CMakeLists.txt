@@ -7,4 +7,6 @@ target_sources(ph_solver PRIVATE keyboard.cpp fingering.cpp fingering_cost.cpp)
 # Key frames, key poses, the motion and its metrics (notes to motion).
 target_sources(ph_solver PRIVATE key_frames.cpp key_poses.cpp motion.cpp motion_builder.cpp
                                  motion_metrics.cpp)
+# The whole hand kept out of the keys it does not play (capsules around the bones).
+target_sources(ph_solver PRIVATE hand_clearance.cpp)
 target_sources(ph_solver PRIVATE thurstone.cpp thurstone_csv.cpp)

@@ -45,11 +45,44 @@ int PressedKey(const Keyboard& keyboard, const FingerTarget& target) {
   return target.p_KF.y() < keyboard.key(target.pitch).top_y ? target.pitch : -1;
 }
 
+// Marks the keys of the frame's fingers that have a target (and are not let go by `dropped`):
+// each finger may enter its own.
+template <typename Dropped>
+void MarkPlayed(const KeyFrame& frame, Dropped dropped, PlayedKeys* played) {
+  for (int f = 0; f < kNumFingers; ++f) {
+    const FingerTarget& target = frame.fingers[f];
+    if (target.role == FingerRole::kFree || dropped(target.role) || !Keyboard::HasKey(target.pitch))
+      continue;
+    (*played)[target.pitch - kLowestPitch] |= static_cast<std::uint8_t>(1u << f);
+  }
+}
+
+// The IK method's metric D (ik.cpp): the least change the clearance step makes is measured
+// like the method's own steps.
+JointVector MethodMetric(const ArmModel& model, IkMethod method) {
+  switch (method) {
+    case IkMethod::kSimple:
+      return JointVector::Ones();
+    case IkMethod::kWeighted:
+      return model.weight().cwiseInverse();
+    case IkMethod::kPrior:
+      return model.sigma_squared();
+    case IkMethod::kWeightedPrior:
+      return model.sigma_squared().cwiseQuotient(model.weight());
+  }
+  return JointVector::Ones();
+}
+
 class PoseSolver {
  public:
   PoseSolver(const ArmModel& model, const Keyboard& keyboard, const KeyPoseOptions& options,
              std::vector<std::string>* warnings)
-      : model_(model), keyboard_(keyboard), options_(options), warnings_(warnings) {}
+      : model_(model),
+        keyboard_(keyboard),
+        options_(options),
+        warnings_(warnings),
+        clearance_(model, keyboard, options.clearance),
+        metric_(MethodMetric(model, options.ik.method)) {}
 
   // The frame's pose; an unreachable one is retried without its released fingers' targets, then
   // without its held keys, then without its waiting (pre-keying) fingers too.
@@ -65,8 +98,12 @@ class PoseSolver {
   // than clearance_m over the keys within slack_m at its (x, z) at that height, or with
   // `height_only` bound its height alone (KeyPoseTargets::y_KF_min, x and z free), and
   // re-solve, max_clearance_passes times.
-  IkResult Clear(KeyPoseTargets targets, IkResult result, double clearance_m, double slack_m,
+  IkResult Clear(KeyPoseTargets* targets, IkResult result, double clearance_m, double slack_m,
                  bool height_only, KeyPose* pose);
+  // The free fingers out of the keys (KeyPoseOptions::hand_clearance, HandClearance::Clear)
+  // from `result`, which reached `targets`; records what is left in pose->clearance_depth_m.
+  void ClearHand(const KeyPoseTargets& targets, const PlayedKeys& played, IkResult* result,
+                 KeyPose* pose);
   // Whether `drop` lets a finger of this role go.
   static bool Dropped(Drop drop, FingerRole role);
   // Frees the fingers the last Solve(frame, q0) let go in `frame`, so that the in-between frames
@@ -89,6 +126,8 @@ class PoseSolver {
   const Keyboard& keyboard_;
   const KeyPoseOptions& options_;
   std::vector<std::string>* warnings_;
+  HandClearance clearance_;
+  JointVector metric_;
   IkWorkspace ws_;
   ArmData data_;
   bool in_between_ = false;  // solving an in-between frame
@@ -169,14 +208,30 @@ KeyPose PoseSolver::Solve(const KeyFrame& frame, const JointVector& q0, Drop dro
   // reaches; in a stretch that point is often out of reach, so only its height is bounded
   // next (x and z free), and when even that fails, lower (only above the key right under the
   // pad, 1 mm).
-  IkResult result = Clear(targets, free, options_.clearance_m, options_.clearance_slack_m,
+  KeyPoseTargets pinned = targets;
+  IkResult result = Clear(&pinned, free, options_.clearance_m, options_.clearance_slack_m,
                           /*height_only=*/false, &pose);
   for (int lower = 0; lower < 2; ++lower) {
     if (result.status != IkStatus::kUnreachable || free.status != IkStatus::kConverged) break;
     pose.pinned = 0;
+    pinned = targets;
     result =
-        Clear(targets, free, lower ? std::min(options_.clearance_m, 0.001) : options_.clearance_m,
+        Clear(&pinned, free, lower ? std::min(options_.clearance_m, 0.001) : options_.clearance_m,
               lower ? 0.0 : options_.clearance_slack_m, /*height_only=*/true, &pose);
+  }
+  if (options_.hand_clearance && !in_between_) {
+    PlayedKeys played{};
+    MarkPlayed(
+        frame, [&](FingerRole role) { return Dropped(drop, role); }, &played);
+    // The pads pinned above the keys only need to stay that high: the step may move them
+    // sideways (a curled finger rolls about its pad to lift its tip and knuckles).
+    KeyPoseTargets kept = targets;
+    for (int f = 0; f < kNumFingers; ++f) {
+      if (targets.p_KF[f]) continue;
+      if (pinned.p_KF[f]) kept.y_KF_min[f] = pinned.p_KF[f]->y();
+      if (pinned.y_KF_min[f]) kept.y_KF_min[f] = pinned.y_KF_min[f];
+    }
+    ClearHand(kept, played, &result, &pose);
   }
   pose.q = result.q;
   pose.status = result.status;
@@ -184,8 +239,58 @@ KeyPose PoseSolver::Solve(const KeyFrame& frame, const JointVector& q0, Drop dro
   return pose;
 }
 
-IkResult PoseSolver::Clear(KeyPoseTargets targets, IkResult result, double clearance_m,
+void PoseSolver::ClearHand(const KeyPoseTargets& targets, const PlayedKeys& played,
+                           IkResult* result, KeyPose* pose) {
+  // Only a pose that reached its targets: the step keeps them, it does not find them. Where
+  // the whole hand cannot be cleared together with its targets (a pressing finger wider than
+  // the gap between two black keys, a stretch), the capsules left inside when the step stalls
+  // go no deeper than they are in the pads' solution and the rest is cleared, twice at most.
+  // The free pads keep clear of the keys as in Clear (their floor + clearance_m, or as high as
+  // they are when lower).
+  if (result->status == IkStatus::kConverged) {
+    ForwardKinematics(model_, result->q, &data_);
+    KeyPoseTargets bounded = targets;
+    for (int f = 0; f < kNumFingers; ++f) {
+      if (bounded.p_KF[f] || bounded.y_KF_min[f]) continue;
+      const Eigen::Vector3d& p = data_.p_KP[f];
+      const double floor =
+          FloorBelow(keyboard_, p.x(), p.z(), options_.clearance_slack_m, options_.front_margin_m);
+      if (std::isfinite(floor)) bounded.y_KF_min[f] = std::min(p.y(), floor + options_.clearance_m);
+    }
+    // Only the fingers without a target move (their own joints): moving the arm or a finger
+    // that plays bends the interpolated paths of the striking pads between the poses, and the
+    // keys went down early (seen in Für Elise and K. 545 with the whole hand free). The palm
+    // and the playing fingers stay where the pads' solution has them.
+    JointVector D = metric_;
+    D.head<kWristDeviation + 1>().setZero();
+    for (int f = 0; f < kNumFingers; ++f)
+      if (targets.p_KF[f]) D.segment<4>(FingerFirstJoint(f + 1)).setZero();
+    HandClearance::Allowance allowance{};
+    const std::vector<ClearanceCapsule>& capsules = clearance_.capsules();
+    JointVector q = result->q;
+    bool cleared = false;
+    for (int attempt = 0; attempt < 3 && !cleared; ++attempt) {
+      std::uint32_t stuck = 0;
+      q = result->q;
+      cleared = clearance_.Clear(bounded, played, D, options_.ik.tolerance_m, &q, &pose->iterations,
+                                 &allowance, &stuck);
+      if (stuck == 0) break;
+      for (int i = 0; i < static_cast<int>(capsules.size()); ++i) {
+        if (!(stuck >> i & 1)) continue;
+        allowance[i] = std::max(
+            allowance[i], clearance_.Depth(data_, i, played, options_.clearance.margin_m).depth_m +
+                              options_.clearance.tolerance_m);
+      }
+    }
+    if (cleared) result->q = q;
+  }
+  ForwardKinematics(model_, result->q, &data_);
+  pose->clearance_depth_m = std::max(0.0, clearance_.Deepest(data_, played, 0.0));
+}
+
+IkResult PoseSolver::Clear(KeyPoseTargets* targets_io, IkResult result, double clearance_m,
                            double slack_m, bool height_only, KeyPose* pose) {
+  KeyPoseTargets& targets = *targets_io;
   for (int pass = 0; pass < options_.max_clearance_passes; ++pass) {
     ForwardKinematics(model_, result.q, &data_);
     bool added = false;
@@ -274,8 +379,38 @@ double PoseSolver::WorstEntry(const KeyFrame& fa, const KeyPose& a, const KeyFra
   };
   // At least interval_checks points, and one every check_spacing_s: a pad can dip into a key
   // and out again between two points far apart.
-  const int n = std::max(options_.interval_checks,
-                         static_cast<int>((fb.time_s - fa.time_s) / options_.check_spacing_s));
+  int n = std::max(options_.interval_checks,
+                   static_cast<int>((fb.time_s - fa.time_s) / options_.check_spacing_s));
+  {
+    ForwardKinematics(model_, b.q, &data_);
+    const std::array<Eigen::Vector3d, kNumPoints> pads_b = data_.p_KP;
+    ForwardKinematics(model_, a.q, &data_);
+    double travel = 0;
+    for (int f = 0; f < kNumFingers; ++f)
+      travel = std::max(travel, (data_.p_KP[f] - pads_b[f]).norm());
+    n = std::max(n, std::min(64, static_cast<int>(travel / options_.check_travel_m)));
+  }
+  // Each finger may enter the keys it plays in either frame. The capsules clear at both ends
+  // must stay clear in between (interval_slack_m); one left inside at either end (a playing
+  // finger, the palm: ClearHand does not move those) cannot be cleared in between either, and
+  // bisecting there would only multiply the frames.
+  PlayedKeys played{};
+  std::uint32_t guarded = 0;
+  const int capsules = static_cast<int>(clearance_.capsules().size());
+  if (options_.hand_clearance) {
+    const auto kept = [](FingerRole) { return false; };
+    MarkPlayed(fa, kept, &played);
+    MarkPlayed(fb, kept, &played);
+    guarded = (capsules >= 32 ? 0u : 1u << capsules) - 1u;
+    for (const JointVector* q : {&a.q, &b.q}) {
+      ForwardKinematics(model_, *q, &data_);
+      for (int c = 0; c < capsules; ++c)
+        if ((guarded >> c & 1) && clearance_.Depth(data_, c, played, 0.0).depth_m > 0)
+          guarded &= ~(1u << c);
+    }
+  }
+  // The deepest capsule entry and where; the pads' entries come first (they press keys).
+  double hand_worst = 0, s_hand = 0.5;
   // The pads at the previous check point (a's pose first), for side entries.
   ForwardKinematics(model_, a.q, &data_);
   std::array<Eigen::Vector3d, kNumFingers> previous;
@@ -290,6 +425,15 @@ double PoseSolver::WorstEntry(const KeyFrame& fa, const KeyPose& a, const KeyFra
   for (int i = 1; i <= n; ++i) {
     const double s = static_cast<double>(i) / (n + 1);
     ForwardKinematics(model_, (1 - s) * a.q + s * b.q, &data_);
+    for (int c = 0; c < capsules; ++c) {
+      if (!(guarded >> c & 1)) continue;
+      const double depth =
+          clearance_.Depth(data_, c, played, 0.0).depth_m - options_.clearance.interval_slack_m;
+      if (depth > hand_worst) {
+        hand_worst = depth;
+        s_hand = s;
+      }
+    }
     for (int f = 0; f < kNumFingers; ++f) {
       const Eigen::Vector3d p = data_.p_KP[f];
       const Eigen::Vector3d before = previous[f];
@@ -329,7 +473,9 @@ double PoseSolver::WorstEntry(const KeyFrame& fa, const KeyPose& a, const KeyFra
       }
     }
   }
-  return worst;
+  if (worst > 0 || hand_worst <= 0) return worst;
+  *t_worst = s_hand;
+  return hand_worst;
 }
 
 // The in-between frame at fraction s from fa to fb. A finger that stays put keeps its role; a

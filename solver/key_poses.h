@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "solver/arm_model.h"
+#include "solver/hand_clearance.h"
 #include "solver/ik.h"
 #include "solver/key_frames.h"
 #include "solver/keyboard.h"
@@ -38,6 +39,9 @@ struct KeyPoseOptions {
   // pull, no retry from q_b), so that it stays on the path between its neighbours.
   int interval_checks = 7;
   double check_spacing_s = 0.008;  // and at least one check point this often
+  // and one for every check_travel_m the farthest-moving pad travels (a black key's corner is
+  // a few millimetres; a fast pad can pass it between two check points), up to 64 in all
+  double check_travel_m = 0.003;
   double hold_tolerance_m = 0.0005;
   int max_insertions = 10;
   // A key struck without a pre-keying frame before it (group a) goes down within the last
@@ -47,6 +51,22 @@ struct KeyPoseOptions {
   // In-between frames only guard the path: their iterations stop at this step, rad
   // (IkOptions::step_tolerance_rad for the key frames themselves).
   double in_between_step_tolerance_rad = 1e-3;
+  // The rest of the hand (knuckles, the sides and ends of the fingers, the thumb; the capsules
+  // of hand_clearance.h) is kept out of the keys it does not play too: once the pads are placed
+  // and cleared, the fingers without a target are moved, by their own joints only, by the
+  // least change that keeps the pads' bounds and lifts their capsules margin_m above every key
+  // (a finger may enter only the key it plays); where a capsule cannot be lifted it may stay as
+  // deep as it was and the others are lifted. The arm, the palm and the playing fingers keep the
+  // pads' solution: moving them bent the striking pads' paths between the poses and keys went
+  // down early; the in-between frames are not moved for it either (a partial lift there did
+  // the same). Where the interpolation takes a capsule clear at both ends more than
+  // interval_slack_m into a key, an in-between frame is inserted (solved like the others, it
+  // shortens the interpolated stretch). KeyPose::clearance_depth_m is what is left.
+  // Off by default: with it, methods A–C keep solver_motion_library_test's bounds, but D (the
+  // prior with weights) gets 3 false presses in Für Elise (free fingers swept through a black
+  // key's corner between two key poses 3 ms apart), over its bound of 2.
+  bool hand_clearance = false;
+  ClearanceOptions clearance;
 };
 
 struct KeyPose {
@@ -58,6 +78,9 @@ struct KeyPose {
   int pinned = 0;         // free pads pinned (or height-bounded) above the key tops
   // The frame's held keys were out of reach together with its other targets and were let go.
   bool released_holds = false;
+  // How far the deepest clearance capsule is inside a key the frame does not play, past the
+  // margin (m; ≤ 0 when the whole hand is clear, KeyPoseOptions::hand_clearance).
+  double clearance_depth_m = 0;
 };
 
 // The highest key top under the point (x, z) of K, within `slack_m` sideways (key gaps are

@@ -7,12 +7,17 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <map>
 #include <memory>
 #include <set>
 #include <string>
+#include <tuple>
+#include <vector>
 
+#include "scene/skeleton.h"
 #include "scores/reader.h"
 #include "solver/fingering.h"
+#include "solver/hand_clearance.h"
 #include "solver/motion_builder.h"
 #include "tests/test_util.h"
 
@@ -43,6 +48,7 @@ std::unique_ptr<Piece> LoadPiece(const std::string& name) {
   }
   solver::MotionOptions options;
   options.key_poses.ik.method = solver::IkMethod::kPrior;
+  options.key_poses.hand_clearance = true;
   piece->built = std::make_unique<solver::BuiltMotion>(
       solver::BuildMotion(piece->performance, piece->left(), piece->right(), keyboard, options));
   return piece;
@@ -96,6 +102,133 @@ bool BeingPlayed(const scores::Performance& p, int pitch, double t) {
   return false;
 }
 
+// The solver keeps its clearance capsules (solver/hand_clearance.h) out of the keys a hand does
+// not play; that keeps the rendered skin out only if every skin vertex of the hand lies inside
+// a capsule of the bone that carries it. At the rest pose (where the mesh is modelled), per
+// vertex: its distance from the capsule's axis less the capsule's radius there. It also prints
+// the tightest table (axis offsets and radii, ratios of hand length) for hand_clearance.cpp.
+TEST(ClearanceCapsules, HoldTheRestSkin) {
+  const solver::ArmModel model({}, solver::Side::kRight);
+  const ArmMeshes meshes = BuildArmMeshes(model);
+  const solver::JointVector q = RestPose(model);
+  solver::ArmData data;
+  solver::ForwardKinematics(model, q, &data);
+  const auto segments = ComputeBoneSegments(model, q);
+  const std::vector<solver::ClearanceCapsule> capsules = solver::ClearanceCapsules(model);
+  // Per capsule, its vertices in the carrier's frame and where they project on the axis.
+  std::vector<std::vector<std::pair<double, Eigen::Vector3d>>> assigned(capsules.size());
+  double worst = -1;
+  int checked = 0;
+  for (size_t v = 0; v < meshes.skin.positions.size(); ++v) {
+    const int carrier = segments[meshes.skin.bone_hint[v]].carrier;
+    const Eigen::Vector3d p = ToEigen(meshes.skin.positions[v]);
+    double best = 1e30;
+    int best_i = -1;
+    double best_s = 0;
+    for (size_t i = 0; i < capsules.size(); ++i) {
+      const solver::ClearanceCapsule& c = capsules[i];
+      if (c.joint != carrier) continue;
+      const Eigen::Vector3d a = data.p_KJ[c.joint] + data.R_KJ[c.joint] * c.head_J;
+      const Eigen::Vector3d b = data.p_KJ[c.joint] + data.R_KJ[c.joint] * c.tail_J;
+      // The forearm capsule covers only the wrist end of the forearm.
+      if (c.part == solver::ClearancePart::kForearm && (p - a).dot(b - a) < 0) continue;
+      const double s = std::clamp((p - a).dot(b - a) / (b - a).squaredNorm(), 0.0, 1.0);
+      const double r = c.head_radius_m + s * (c.tail_radius_m - c.head_radius_m);
+      const double excess = (p - (a + s * (b - a))).norm() - r;
+      if (excess < best) {
+        best = excess;
+        best_i = static_cast<int>(i);
+        best_s = s;
+      }
+    }
+    if (best_i < 0) continue;  // the forearm and upper arm away from the wrist
+    // The palm's and the forearm's capsules hold their palmar half (hand_clearance.h).
+    const solver::ClearancePart part = capsules[best_i].part;
+    if ((part == solver::ClearancePart::kPalm || part == solver::ClearancePart::kForearm) &&
+        (data.R_KJ[carrier].transpose() * (p - data.p_KJ[carrier])).z() > 0)
+      continue;
+    ++checked;
+    worst = std::max(worst, best);
+    const solver::ClearanceCapsule& c = capsules[best_i];
+    assigned[best_i].emplace_back(best_s,
+                                  data.R_KJ[c.joint].transpose() * (p - data.p_KJ[c.joint]));
+  }
+  const double hl = model.options().hand_length_mm * 1e-3;
+  for (size_t i = 0; i < capsules.size(); ++i) {
+    const solver::ClearanceCapsule& c = capsules[i];
+    // The tightest fit: the axis moved to the middle of the vertices' cross-section, then the
+    // radii r0 (head) and r1 (tail) of least sum holding every vertex, plus 0.3 mm.
+    Eigen::Vector2d lo(1, 1), hi(-1, -1);
+    for (const auto& [s, local] : assigned[i]) {
+      const Eigen::Vector3d d = local - (c.head_J + s * (c.tail_J - c.head_J));
+      lo = lo.cwiseMin(d.tail<2>());
+      hi = hi.cwiseMax(d.tail<2>());
+    }
+    const Eigen::Vector2d mid = 0.5 * (lo + hi);
+    const Eigen::Vector3d shift(0, mid.x(), mid.y());
+    const Eigen::Vector3d head = c.head_J + shift, tail = c.tail_J + shift;
+    std::vector<std::pair<double, double>> sd;
+    double d_max = 0;
+    for (const auto& [s0, local] : assigned[i]) {
+      const double s =
+          std::clamp((local - head).dot(tail - head) / (tail - head).squaredNorm(), 0.0, 1.0);
+      sd.emplace_back(s, (local - (head + s * (tail - head))).norm());
+      d_max = std::max(d_max, sd.back().second);
+    }
+    double best_r0 = d_max, best_r1 = d_max;
+    for (double r0 = 0; r0 <= d_max + 2e-4; r0 += 1e-4) {
+      double r1 = 0;
+      bool ok = true;
+      for (const auto& [s, d] : sd) {
+        if (s < 1e-3) {
+          ok &= r0 >= d;
+        } else {
+          r1 = std::max(r1, (d - r0 * (1 - s)) / s);
+        }
+      }
+      if (ok && r0 + r1 < best_r0 + best_r1) {
+        best_r0 = r0;
+        best_r1 = r1;
+      }
+    }
+    const double pad = 0.0003;
+    std::printf(
+        "capsule %zu (part %d seg %d, joint %d): %zu vertices; axis moved by (y %.4f, z %.4f), "
+        "radii %.4f %.4f (HL)\n",
+        i, static_cast<int>(c.part), c.segment, c.joint, assigned[i].size(), mid.x() / hl,
+        mid.y() / hl, (best_r0 + pad) / hl, (best_r1 + pad) / hl);
+  }
+  std::printf("%d hand vertices checked, worst %.3f mm outside\n", checked, 1e3 * worst);
+  EXPECT_GT(checked, static_cast<int>(meshes.skin.positions.size() / 2));
+  EXPECT_LE(worst, 0.0);
+}
+
+// The digit 1..5 a bone belongs to (thumb CMC..IP, then four joints a finger), or 0 (the arm
+// and palm).
+int DigitOfBone(int bone) {
+  if (bone < solver::FingerFirstJoint(1) || bone >= solver::kNumJoints) return 0;
+  return bone < solver::FingerFirstJoint(2) ? 1 : 2 + (bone - solver::FingerFirstJoint(2)) / 4;
+}
+
+// True when `finger` of `hand` plays no note around t (the window of BeingPlayed).
+bool FingerFree(const scores::Performance& p, scores::Hand hand, int finger, double t) {
+  for (const scores::Note& n : p.notes) {
+    if (n.hand == hand && n.finger == finger && t >= n.onset_s - 0.15 && t <= n.release_s + 0.1)
+      return false;
+  }
+  return true;
+}
+
+// Per piece, what the skin inside unplayed keys is held to (measured; see the report of the
+// session that added the clearance capsules): frames with any vertex deeper than 0.5 mm and the
+// deepest, for the whole skin and for the fingers that play nothing at the time.
+struct ContactBound {
+  int frames;
+  double deepest_mm;
+  int free_frames;
+  double free_deepest_mm;
+};
+
 class FrameBuilderTest : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(FrameBuilderTest, PadsTrackTheModelAndKeysOnlyMoveWhenPlayed) {
@@ -114,10 +247,16 @@ TEST_P(FrameBuilderTest, PadsTrackTheModelAndKeysOnlyMoveWhenPlayed) {
   const solver::Motion& motion = piece->built->motion;
   double worst_pad_mm = 0;
   int unplayed_sinks = 0, vertices_in_keys = 0, frames = 0;
-  double deepest_mm = 0;
-  std::set<int> frames_with_contact;
+  double deepest_mm = 0, free_deepest_mm = 0;
+  int deepest_bone = -1;
+  std::set<int> frames_with_contact, frames_with_free_contact;
+  std::map<int, int> frames_by_bone;  // the bone of each contact frame's deepest vertex
+  // Per frame with skin inside an unplayed key: its deepest vertex, mm, and that vertex's bone.
+  std::vector<std::tuple<int, double, int>> contacts;
   for (double t = motion.start_s(); t <= motion.end_s(); t += 1 / kFps, ++frames) {
     builder.Build(t);
+    double frame_mm = 0;
+    int frame_bone = -1;
     for (int s = 0; s < 2; ++s) {
       const solver::Side side = s == 0 ? solver::Side::kLeft : solver::Side::kRight;
       const ArmFrame& arm = builder.arm(side);
@@ -133,7 +272,9 @@ TEST_P(FrameBuilderTest, PadsTrackTheModelAndKeysOnlyMoveWhenPlayed) {
         worst_pad_mm = std::max(worst_pad_mm, 1e3 * best);
       }
       // Skin more than 0.5 mm inside a key that no note is playing.
-      for (const raytrace::Vec3& v : arm.skin_positions) {
+      const std::vector<uint8_t>& bones = builder.meshes(side).skin.bone_hint;
+      for (size_t i = 0; i < arm.skin_positions.size(); ++i) {
+        const raytrace::Vec3& v = arm.skin_positions[i];
         if (v.y > keyboard.options().black_height_m || v.z > 0.0005 || v.z < -0.16) continue;
         for (const solver::Key& key : keyboard.keys()) {
           if (v.x < key.front_x_min - 0.001 || v.x > key.front_x_max + 0.001) continue;
@@ -141,11 +282,29 @@ TEST_P(FrameBuilderTest, PadsTrackTheModelAndKeysOnlyMoveWhenPlayed) {
           const double top = key.top_y - builder.key_depressions()[key.pitch - 21] * key.dip_m;
           if (v.y < top - 0.0005 && v.y > key.bottom_y &&
               !BeingPlayed(piece->performance, key.pitch, t)) {
-            deepest_mm = std::max(deepest_mm, 1e3 * (top - v.y));
+            if (1e3 * (top - v.y) > frame_mm) {
+              frame_mm = 1e3 * (top - v.y);
+              frame_bone = bones[i];
+            }
             frames_with_contact.insert(frames);
             ++vertices_in_keys;
+            const int digit = DigitOfBone(bones[i]);
+            if (digit > 0 &&
+                FingerFree(piece->performance, s == 0 ? scores::Hand::kLeft : scores::Hand::kRight,
+                           digit, t)) {
+              frames_with_free_contact.insert(frames);
+              free_deepest_mm = std::max(free_deepest_mm, 1e3 * (top - v.y));
+            }
           }
         }
+      }
+    }
+    if (frame_bone >= 0) {
+      contacts.emplace_back(frames, frame_mm, frame_bone);
+      ++frames_by_bone[frame_bone];
+      if (frame_mm > deepest_mm) {
+        deepest_mm = frame_mm;
+        deepest_bone = frame_bone;
       }
     }
     for (int k = 0; k < solver::kNumKeys; ++k) {
@@ -155,17 +314,42 @@ TEST_P(FrameBuilderTest, PadsTrackTheModelAndKeysOnlyMoveWhenPlayed) {
   }
   RecordProperty("worst_pad_mm", std::to_string(worst_pad_mm));
   std::printf(
-      "%s: %d frames, worst pad %.3f mm, unplayed sinks %d; skin inside unplayed keys: %d "
-      "vertex-frames in %zu frames, deepest %.1f mm\n",
+      "%s: %d frames, worst pad %.3f mm, unplayed sinks %d; skin more than 0.5 mm inside "
+      "unplayed keys: %d vertex-frames in %zu frames, deepest %.2f mm (bone %d)\n",
       GetParam().c_str(), frames, worst_pad_mm, unplayed_sinks, vertices_in_keys,
-      frames_with_contact.size(), deepest_mm);
+      frames_with_contact.size(), deepest_mm, deepest_bone);
+  std::printf("  by the bone of each frame's deepest vertex:");
+  for (const auto& [bone, count] : frames_by_bone)
+    std::printf(" %d: %d", bone, count);
+  std::printf("\n  fingers playing nothing then: %zu frames, deepest %.2f mm\n",
+              frames_with_free_contact.size(), free_deepest_mm);
+  std::sort(contacts.begin(), contacts.end(),
+            [](const auto& a, const auto& b) { return std::get<1>(a) > std::get<1>(b); });
+  for (size_t i = 0; i < std::min<size_t>(contacts.size(), 8); ++i) {
+    const auto& [frame, mm, bone] = contacts[i];
+    std::printf("  frame %d (%.3f s): %.2f mm, bone %d\n", frame, motion.start_s() + frame / kFps,
+                mm, bone);
+  }
   // What the camera sees is what the solver planned: the pads on the mesh within 1 mm.
   EXPECT_LT(worst_pad_mm, 1.0);
   // Keys move only under a played note (the motion's brief dips in fast moves: ≤ 1 frame).
   EXPECT_LE(unplayed_sinks, 1);
-  // Not yet held: the solver keeps only the pad points above the keys it does not play, so the
-  // rest of a curled finger (tip, knuckles) still enters them; see issue 5's note. Measured and
-  // printed above, not asserted.
+  // No hand vertex more than 0.5 mm inside a key no note is playing: the solver lifts the
+  // clearance capsules (solver/hand_clearance.h) of the fingers without a target out of every
+  // key. Not reached everywhere: the playing fingers and the palm are not moved for it (that
+  // bent the striking paths), and a pressing finger's distal phalanx on the mesh (15–20 mm
+  // wide) is wider than a white key's back between two black keys (12.6 mm), so the bounds
+  // below are what is reached, to keep it from getting worse.
+  const std::map<std::string, ContactBound> bounds = {
+      {"fur_elise", {1100, 30.5, 760, 30.5}},
+      {"k545_opening", {620, 26.5, 480, 26.5}},
+      {"chord_progression", {499, 14.5, 380, 14.5}},
+  };
+  const ContactBound& bound = bounds.at(GetParam());
+  EXPECT_LE(static_cast<int>(frames_with_contact.size()), bound.frames);
+  EXPECT_LE(deepest_mm, bound.deepest_mm);
+  EXPECT_LE(static_cast<int>(frames_with_free_contact.size()), bound.free_frames);
+  EXPECT_LE(free_deepest_mm, bound.free_deepest_mm);
 }
 
 INSTANTIATE_TEST_SUITE_P(Library, FrameBuilderTest,

@@ -9,3 +9,5 @@ if(PH_BENCHMARKS)
   target_link_libraries(motion_benchmark PRIVATE ph_test_util ph_solver benchmark::benchmark)
   ph_target_defaults(motion_benchmark)
 endif()
+# The hand's clearance capsules: depth against brute force, the lifting step.
+ph_add_test(solver_hand_clearance_test hand_clearance_test.cpp LIBS ph_solver)

@@ -47,12 +47,14 @@ double SampleAll(const Motion& motion, const ArmModel& left, const ArmModel& rig
   return sum;
 }
 
-void Pipeline(benchmark::State& state, IkMethod method, bool pre_keying) {
+void Pipeline(benchmark::State& state, IkMethod method, bool pre_keying,
+              bool hand_clearance = false) {
   ph::scores::Performance stripped;
   if (!LoadCorpus(state, &stripped)) return;
   MotionOptions o;
   o.key_poses.ik.method = method;
   o.key_frames.pre_keying = pre_keying;
+  o.key_poses.hand_clearance = hand_clearance;
   std::size_t poses = 0;
   for (auto _ : state) {
     ph::scores::Performance p = stripped;
@@ -77,6 +79,17 @@ void BM_FurEliseCorpusAb(benchmark::State& state) {
   Pipeline(state, IkMethod::kSimple, true);
 }
 BENCHMARK(BM_FurEliseCorpusAb)->Unit(benchmark::kMillisecond);
+
+// With the free fingers' clearance capsules held out of the keys (KeyPoseOptions).
+void BM_FurEliseCorpusCbClear(benchmark::State& state) {
+  Pipeline(state, IkMethod::kPrior, true, true);
+}
+BENCHMARK(BM_FurEliseCorpusCbClear)->Unit(benchmark::kMillisecond);
+
+void BM_FurEliseCorpusDbClear(benchmark::State& state) {
+  Pipeline(state, IkMethod::kWeightedPrior, true, true);
+}
+BENCHMARK(BM_FurEliseCorpusDbClear)->Unit(benchmark::kMillisecond);
 
 void BM_FurEliseCorpusDb(benchmark::State& state) {
   Pipeline(state, IkMethod::kWeightedPrior, true);

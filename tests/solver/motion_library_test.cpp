@@ -20,6 +20,7 @@ struct PatternCase {
   const char* score;
   IkMethod method;
   bool pre_keying;
+  bool hand_clearance = false;  // KeyPoseOptions::hand_clearance
 };
 
 // "fur_elise_Cb": the score, the paper's method letter and key-frame group.
@@ -27,7 +28,8 @@ std::string PatternName(const ::testing::TestParamInfo<PatternCase>& info) {
   std::string score = info.param.score;
   score = score.substr(0, score.find('.'));
   const char method = "ABCD"[static_cast<int>(info.param.method)];
-  return score + "_" + method + (info.param.pre_keying ? "b" : "a");
+  return score + "_" + method + (info.param.pre_keying ? "b" : "a") +
+         (info.param.hand_clearance ? "_clear" : "");
 }
 
 class LibraryMotionTest : public ::testing::TestWithParam<PatternCase> {};
@@ -43,6 +45,7 @@ TEST_P(LibraryMotionTest, PlaysTheNotes) {
   MotionOptions o;
   o.key_poses.ik.method = c.method;
   o.key_frames.pre_keying = c.pre_keying;
+  o.key_poses.hand_clearance = c.hand_clearance;
   const BuiltMotion built = BuildMotion(p, left, right, DefaultKeyboard(), o);
   const MotionMetrics m =
       ComputeMotionMetrics(built.motion, p.notes, left, right, DefaultKeyboard());
@@ -62,8 +65,11 @@ TEST_P(LibraryMotionTest, PlaysTheNotes) {
   EXPECT_LE(m.false_presses, 2);
   ASSERT_FALSE(m.onset_errors.empty());
   int late_or_early = 0;
-  for (const MotionMetrics::NoteTiming& n : m.onset_errors)
+  for (const MotionMetrics::NoteTiming& n : m.onset_errors) {
     late_or_early += std::abs(n.error_s) >= 1e-3;
+    if (std::abs(n.error_s) >= 1e-3)
+      std::printf("  pitch %d at %.3f s: %+.3f ms\n", n.pitch, n.onset_s, 1e3 * n.error_s);
+  }
   EXPECT_LE(late_or_early, 2);
   EXPECT_LT(m.max_abs_onset_error_s, 2.5e-3);
   EXPECT_TRUE(std::isfinite(m.mean_squared_jerk) && std::isfinite(m.max_prior_energy));
@@ -102,7 +108,14 @@ INSTANTIATE_TEST_SUITE_P(
                       PatternCase{"thumb_under.musicxml", IkMethod::kPrior, false},
                       PatternCase{"thumb_under.musicxml", IkMethod::kPrior, true},
                       PatternCase{"thumb_under.musicxml", IkMethod::kWeightedPrior, false},
-                      PatternCase{"thumb_under.musicxml", IkMethod::kWeightedPrior, true}),
+                      PatternCase{"thumb_under.musicxml", IkMethod::kWeightedPrior, true},
+                      // The free fingers' clearance (method C, as the scene renders it).
+                      PatternCase{"fur_elise.musicxml", IkMethod::kPrior, false, true},
+                      PatternCase{"fur_elise.musicxml", IkMethod::kPrior, true, true},
+                      PatternCase{"k545_opening.musicxml", IkMethod::kPrior, false, true},
+                      PatternCase{"k545_opening.musicxml", IkMethod::kPrior, true, true},
+                      PatternCase{"chord_progression.musicxml", IkMethod::kPrior, true, true},
+                      PatternCase{"thumb_under.musicxml", IkMethod::kPrior, true, true}),
     PatternName);
 
 }  // namespace

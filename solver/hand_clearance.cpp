@@ -1,0 +1,332 @@
+// The hand's clearance capsules from the model's geometry and the step that lifts them out of
+// the keys a hand does not play.
+#include "solver/hand_clearance.h"
+
+#include <Eigen/Cholesky>
+#include <Eigen/Geometry>
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+
+#include "core/check.h"
+
+namespace ph::solver {
+namespace {
+
+// The skin around each capsule's axis, as ratios of hand length: the axis shifted by
+// offset_z along the carrier's local Z (dorsal positive; the pads and the palm make the skin
+// deeper on the palmar side), and the largest distance of the skin from it at head and tail.
+// Measured from the scene's rest mesh (the signed-distance body of scene/sdf_body.cpp,
+// polygonised and decimated) at hand_length_mm = 190, each rounded up by 0.3 mm; the test
+// ClearanceCapsulesHoldTheRestSkin in tests/scene/frame_builder_test.cpp fails when a vertex of
+// the rest skin falls outside them.
+struct CapsuleSkin {
+  double offset_y = 0.0;  // radial positive (the right hand's)
+  double offset_z = 0.0;
+  double head = 0.0;
+  double tail = 0.0;
+};
+// Per digit (thumb, index..little) its three segments from the hand out.
+constexpr CapsuleSkin kDigitSkin[5][3] = {
+    {{0.0176, -0.0190, 0.1042, 0.1020},
+     {-0.0029, -0.0056, 0.0700, 0.0648},
+     {0.0001, 0.0066, 0.0674, 0.0506}},  // thumb
+    {{0.0022, -0.0007, 0.0774, 0.0600},
+     {-0.0001, -0.0010, 0.0568, 0.0526},
+     {0.0000, 0.0052, 0.0547, 0.0367}},  // index
+    {{-0.0102, -0.0006, 0.0821, 0.0692},
+     {0.0003, -0.0010, 0.0574, 0.0536},
+     {0.0000, 0.0052, 0.0558, 0.0388}},  // middle
+    {{0.0010, 0.0005, 0.0763, 0.0711},
+     {-0.0003, -0.0004, 0.0542, 0.0520},
+     {0.0000, 0.0062, 0.0532, 0.0363}},  // ring
+    {{-0.0045, 0.0021, 0.0616, 0.0583},
+     {0.0000, -0.0019, 0.0484, 0.0474},
+     {0.0000, 0.0055, 0.0484, 0.0319}},  // little
+};
+// The thenar eminence around the thumb's metacarpal, beside its own capsule (the metacarpal's
+// frame; the muscle reaches across toward the palm).
+constexpr CapsuleSkin kThenarSkin[2] = {{-0.0610, -0.0632, 0.0016, 0.1627},
+                                        {-0.0342, -0.1323, 0.0763, 0.0745}};
+// The palm along each long finger's metacarpal (index..little), and the forearm at the wrist.
+constexpr CapsuleSkin kPalmSkin[4] = {{0.0389, -0.0520, 0.0979, 0.0897},
+                                      {-0.0124, -0.0660, 0.0726, 0.0910},
+                                      {-0.0103, -0.0263, 0.0947, 0.0957},
+                                      {-0.0183, -0.0215, 0.0995, 0.0979}};
+constexpr CapsuleSkin kForearmSkin = {-0.0044, -0.0634, 0.1905, 0.1878};
+// Where the palm capsules start, as fractions of their MCP's offset from the wrist centre in
+// the hand frame (x along the hand, y across it), and where the forearm capsule starts along
+// the forearm.
+constexpr double kPalmHeadAlong = 0.0;
+constexpr double kPalmHeadAcross = 0.5;
+constexpr double kForearmHead = 0.75;
+
+std::uint32_t Chain(const ArmModel& model, int joint) {
+  std::uint32_t chain = 0;
+  for (int j = joint; j >= 0; j = model.joint(j).parent)
+    chain |= std::uint32_t{1} << j;
+  return chain;
+}
+
+// Whether any joint of `chain` has a non-zero metric (may move).
+bool Moves(std::uint32_t chain, const JointVector& D) {
+  for (std::uint32_t bits = chain; bits != 0; bits &= bits - 1)
+    if (D[std::countr_zero(bits)] > 0) return true;
+  return false;
+}
+
+// Horizontal distance from (x, z) to the box [x0, x1] × [z0, z1], squared, m².
+double BoxDistance2(double x, double z, double x0, double x1, double z0, double z1) {
+  const double dx = std::max({x0 - x, 0.0, x - x1});
+  const double dz = std::max({z0 - z, 0.0, z - z1});
+  return dx * dx + dz * dz;
+}
+
+}  // namespace
+
+std::vector<ClearanceCapsule> ClearanceCapsules(const ArmModel& model) {
+  const ArmModelOptions& o = model.options();
+  const double hl = o.hand_length_mm * 1e-3;
+  // The left arm's local frames mirror the right's through local Y; X and Z keep their sense.
+  std::vector<ClearanceCapsule> capsules;
+  auto add = [&](int joint, const Eigen::Vector3d& head, const Eigen::Vector3d& tail,
+                 const CapsuleSkin& skin, ClearancePart part, int segment) {
+    ClearanceCapsule c;
+    c.joint = joint;
+    const double mirror = model.side() == Side::kLeft ? -1.0 : 1.0;
+    const Eigen::Vector3d offset(0, mirror * skin.offset_y * hl, skin.offset_z * hl);
+    c.head_J = head + offset;
+    c.tail_J = tail + offset;
+    c.head_radius_m = skin.head * hl;
+    c.tail_radius_m = skin.tail * hl;
+    c.chain = Chain(model, joint);
+    c.part = part;
+    c.segment = segment;
+    capsules.push_back(c);
+  };
+  const Eigen::Vector3d zero = Eigen::Vector3d::Zero();
+  for (int finger = 1; finger <= 5; ++finger) {
+    const int a = FingerFirstJoint(finger);
+    const ClearancePart part = static_cast<ClearancePart>(finger - 1);
+    const double distal =
+        finger == 1 ? o.thumb.distal_ratio * hl : o.fingers[finger - 2].distal_ratio * hl;
+    // The thumb's segments hang on its CMC abduction, MCP and IP frames; a long finger's on its
+    // MCP flexion, PIP and DIP frames.
+    for (int s = 0; s < 3; ++s) {
+      const int joint = a + 1 + s;
+      const Eigen::Vector3d tail =
+          s < 2 ? model.joint(joint + 1).p_PJ : Eigen::Vector3d(distal, 0, 0);
+      add(joint, zero, tail, kDigitSkin[finger - 1][s], part, s);
+    }
+  }
+  const Eigen::Vector3d thumb_mcp = model.joint(FingerFirstJoint(1) + 2).p_PJ;
+  for (int k = 0; k < 2; ++k)
+    add(FingerFirstJoint(1) + 1, zero, thumb_mcp, kThenarSkin[k], ClearancePart::kThumb, 3 + k);
+  for (int finger = 2; finger <= 5; ++finger) {
+    const Eigen::Vector3d mcp = model.joint(FingerFirstJoint(finger)).p_PJ;
+    const Eigen::Vector3d head(kPalmHeadAlong * mcp.x(), kPalmHeadAcross * mcp.y(),
+                               kPalmHeadAlong * mcp.z());
+    add(kWristDeviation, head, mcp, kPalmSkin[finger - 2], ClearancePart::kPalm, finger - 2);
+  }
+  const Eigen::Vector3d wrist = model.joint(kWristFlexion).p_PJ;
+  add(kForearmPronation, kForearmHead * wrist, wrist, kForearmSkin, ClearancePart::kForearm, 0);
+  return capsules;
+}
+
+HandClearance::HandClearance(const ArmModel& model, const Keyboard& keyboard,
+                             const ClearanceOptions& options)
+    : model_(model), keyboard_(keyboard), options_(options), capsules_(ClearanceCapsules(model)) {
+  black_front_z_ = -INFINITY;
+  for (const Key& key : keyboard.keys())
+    if (key.black) black_front_z_ = std::max(black_front_z_, key.front_z);
+  PH_CHECK(capsules_.size() <= 32);
+}
+
+double HandClearance::Floor(double x, double z, double r, const PlayedKeys& played,
+                            unsigned fingers) const {
+  const auto& keys = keyboard_.keys();
+  // Keys are in pitch order, so their centres increase with x; a key's top reaches at most
+  // half a white pitch from its centre.
+  const double reach = r + 0.5 * keyboard_.options().white_pitch_m;
+  auto it = std::lower_bound(keys.begin(), keys.end(), x - reach,
+                             [](const Key& k, double v) { return k.centre_x < v; });
+  double floor = -INFINITY;
+  const double r2 = r * r;
+  for (; it != keys.end() && it->centre_x <= x + reach; ++it) {
+    if ((played[it->pitch - kLowestPitch] & fingers) || it->top_y + r <= floor) continue;
+    const double h2 =
+        std::min(BoxDistance2(x, z, it->front_x_min, it->front_x_max, it->notch_z, it->front_z),
+                 BoxDistance2(x, z, it->back_x_min, it->back_x_max, it->back_z, it->notch_z));
+    if (h2 >= r2) continue;
+    floor = std::max(floor, it->top_y + std::sqrt(r2 - h2));
+  }
+  return floor;
+}
+
+CapsuleDepth HandClearance::Depth(const ArmData& data, int index, const PlayedKeys& played,
+                                  double margin_m) const {
+  const ClearanceCapsule& c = capsules_[index];
+  const Eigen::Matrix3d& R = data.R_KJ[c.joint];
+  const Eigen::Vector3d head = data.p_KJ[c.joint] + R * c.head_J;
+  const Eigen::Vector3d tail = data.p_KJ[c.joint] + R * c.tail_J;
+  CapsuleDepth out;
+  out.depth_m = -INFINITY;
+  // Nothing of it reaches down to the black tops (the highest keys): clear.
+  const double r_max = std::max(c.head_radius_m, c.tail_radius_m);
+  if (std::min(head.y(), tail.y()) - r_max > keyboard_.options().black_height_m + margin_m)
+    return out;
+  const int n = 1 + static_cast<int>(std::ceil((tail - head).norm() / options_.spacing_m));
+  const double black_top = keyboard_.options().black_height_m;
+  const int part = static_cast<int>(c.part);
+  const unsigned fingers = part < kNumFingers ? 1u << part : (1u << kNumFingers) - 1;
+  for (int i = 0; i <= n; ++i) {
+    const double s = static_cast<double>(i) / n;
+    const Eigen::Vector3d p = head + s * (tail - head);
+    const double r = c.head_radius_m + s * (c.tail_radius_m - c.head_radius_m);
+    // A point higher than the highest key top within its reach (white tops at 0, black ones
+    // only behind black_front_z_) plus the margin and the active band cannot matter.
+    const double highest = p.z() - r > black_front_z_ ? 0.0 : black_top;
+    if (p.y() - r > highest + margin_m + options_.active_m) continue;
+    const double depth = Floor(p.x(), p.z(), r, played, fingers) + margin_m - p.y();
+    if (depth > out.depth_m) {
+      out.depth_m = depth;
+      out.p_J = c.head_J + s * (c.tail_J - c.head_J);
+    }
+  }
+  return out;
+}
+
+double HandClearance::Deepest(const ArmData& data, const PlayedKeys& played, double margin_m,
+                              int* index) const {
+  double deepest = -INFINITY;
+  if (index) *index = -1;
+  for (int i = 0; i < static_cast<int>(capsules_.size()); ++i) {
+    const double d = Depth(data, i, played, margin_m).depth_m;
+    if (d > deepest) {
+      deepest = d;
+      if (index) *index = i;
+    }
+  }
+  return deepest;
+}
+
+bool HandClearance::Clear(const KeyPoseTargets& targets, const PlayedKeys& played,
+                          const JointVector& D, double target_tolerance_m, JointVector* q_io,
+                          int* iterations, const Allowance* allowance, std::uint32_t* stuck) const {
+  // Fixed capacity, no allocation: the point targets and wrist (18 rows) and one row a capsule.
+  constexpr int kRows = 3 * kNumPoints + 32;
+  using Matrix = Eigen::Matrix<double, Eigen::Dynamic, kNumJoints, 0, kRows, kNumJoints>;
+  using Vector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kRows, 1>;
+  using Gram = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kRows, kRows>;
+  JointVector q = *q_io;
+  ArmData data;
+  Matrix J(kRows, kNumJoints);
+  Vector e(kRows);
+  Gram G;
+  PointJacobian J_point;
+  double best = INFINITY;
+  int since_better = 0;
+  std::uint32_t inside = 0;
+  for (int it = 0; it < options_.max_iterations; ++it) {
+    ForwardKinematics(model_, q, &data);
+    int rows = 0;
+    bool done = true;
+    double violation = 0;  // the largest target error or capsule depth, m
+    inside = 0;
+    // The point targets (three rows each) and the active pad height bounds (one); a point no
+    // joint of the metric moves keeps where it is and needs no row.
+    for (int f = 0; f < kNumFingers; ++f) {
+      if (!Moves(model_.point(f).chain, D)) continue;
+      if (targets.p_KF[f]) {
+        const Eigen::Vector3d d = *targets.p_KF[f] - data.p_KP[f];
+        done &= d.norm() <= target_tolerance_m;
+        violation = std::max(violation, d.norm());
+        ComputePointJacobian(model_, data, f, J_point);
+        J.middleRows<3>(rows) = J_point;
+        e.segment<3>(rows) = d;
+        rows += 3;
+      } else if (targets.y_KF_min[f] &&
+                 data.p_KP[f].y() < *targets.y_KF_min[f] + options_.active_m) {
+        const double d = *targets.y_KF_min[f] - data.p_KP[f].y();
+        done &= d <= target_tolerance_m;
+        violation = std::max(violation, d);
+        ComputePointJacobian(model_, data, f, J_point);
+        J.row(rows) = J_point.row(1);
+        e[rows++] = d;
+      }
+    }
+    if (targets.p_KW && Moves(model_.point(kWristPoint).chain, D)) {
+      const Eigen::Vector3d d = *targets.p_KW - data.p_KP[kWristPoint];
+      done &= d.norm() <= target_tolerance_m;
+      ComputePointJacobian(model_, data, kWristPoint, J_point);
+      J.middleRows<3>(rows) = J_point;
+      e.segment<3>(rows) = d;
+      rows += 3;
+    }
+    // The capsules near or inside a key: a height row at the deepest point of each.
+    for (int i = 0; i < static_cast<int>(capsules_.size()); ++i) {
+      if (!Moves(capsules_[i].chain, D)) continue;
+      CapsuleDepth depth = Depth(data, i, played, options_.margin_m);
+      if (allowance) depth.depth_m -= (*allowance)[i];
+      if (depth.depth_m < -options_.active_m) continue;
+      done &= depth.depth_m <= options_.tolerance_m;
+      violation = std::max(violation, depth.depth_m);
+      if (depth.depth_m > options_.tolerance_m) inside |= std::uint32_t{1} << i;
+      const ClearanceCapsule& c = capsules_[i];
+      const Eigen::Vector3d p = data.p_KJ[c.joint] + data.R_KJ[c.joint] * depth.p_J;
+      J.row(rows).setZero();
+      for (std::uint32_t bits = c.chain; bits != 0; bits &= bits - 1) {
+        const int j = std::countr_zero(bits);
+        J(rows, j) = data.axis_K[j].cross(p - data.p_KJ[j]).y();
+      }
+      // Inside or on its bound: lift it out or hold it there (a row must not pull it down).
+      e[rows++] = std::max(depth.depth_m, 0.0);
+    }
+    if (iterations) ++*iterations;
+    if (done) {
+      *q_io = q;
+      if (stuck) *stuck = 0;
+      return true;
+    }
+    // Targets and capsules that cannot all be had together stall the step.
+    if (violation < 0.9 * best) {
+      best = violation;
+      since_better = 0;
+    } else if (++since_better >= options_.stall_iterations) {
+      break;
+    }
+    // dq = D Jᵀ (J D Jᵀ + λ² I)⁻¹ e over the joints not on a limit the step pushes past.
+    JointVector free = JointVector::Ones();
+    JointVector dq = JointVector::Zero();
+    for (int round = 0; round <= kNumJoints; ++round) {
+      const JointVector Df = D.cwiseProduct(free);
+      const auto Jr = J.topRows(rows);
+      G.noalias() = Jr * Df.asDiagonal() * Jr.transpose();
+      const double mean = std::max(G.trace() / std::max(rows, 1), 1e-30);
+      G.diagonal().array() += 1e-6 * mean;
+      const Vector y = Eigen::LLT<Gram>(G).solve(e.head(rows));
+      dq = Df.cwiseProduct(Jr.transpose() * y);
+      // The trust region before the limits: an ill-conditioned full step would push every
+      // joint past a limit in turn and leave none free.
+      const double largest = dq.cwiseAbs().maxCoeff();
+      if (largest > options_.max_step_rad) dq *= options_.max_step_rad / largest;
+      bool clamped = false;
+      for (int j = 0; j < kNumJoints; ++j) {
+        if (free[j] == 0.0) continue;
+        const double next = q[j] + dq[j];
+        if (next > model_.upper()[j] + 1e-12 || next < model_.lower()[j] - 1e-12) {
+          free[j] = 0.0;
+          clamped = true;
+        }
+      }
+      if (!clamped) break;
+    }
+    if (!dq.allFinite()) return false;
+    q = (q + dq).cwiseMax(model_.lower()).cwiseMin(model_.upper());
+  }
+  if (stuck) *stuck = inside;
+  return false;
+}
+
+}  // namespace ph::solver

@@ -1,0 +1,119 @@
+// Clearance of the whole hand: tapered capsules around the bones that must stay out of the keys
+// the hand is not playing, and the constrained step that keeps them out.
+#pragma once
+
+#include <Eigen/Core>
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "solver/arm_model.h"
+#include "solver/ik.h"
+#include "solver/keyboard.h"
+#include "solver/kinematics.h"
+
+namespace ph::solver {
+
+// The part of the hand a capsule covers (for reports).
+enum class ClearancePart { kThumb, kIndex, kMiddle, kRing, kLittle, kPalm, kForearm };
+
+// A tapered capsule carried rigidly by one joint frame: the axis from head to tail (both in that
+// frame, m) and the skin's largest distance from it, growing linearly from head_radius_m to
+// tail_radius_m. Together the capsules hold every vertex of the rendered skin of the hand and
+// wrist at the rest pose (scene_frame_test checks it against the mesh).
+struct ClearanceCapsule {
+  int joint = 0;
+  Eigen::Vector3d head_J = Eigen::Vector3d::Zero();
+  Eigen::Vector3d tail_J = Eigen::Vector3d::Zero();
+  double head_radius_m = 0.0;
+  double tail_radius_m = 0.0;
+  std::uint32_t chain = 0;  // bit j set when joint j moves the capsule
+  ClearancePart part = ClearancePart::kPalm;
+  int segment = 0;  // along its digit from the hand: 0 metacarpal (thumb) / proximal, 1, 2;
+                    // 3, 4 the thenar; the palm's by finger 2..5 from 0
+};
+
+// The capsules of `model`'s hand: three per digit (the thumb's metacarpal, proximal and distal
+// phalanges; the long fingers' three phalanges; index 3 d + s), two more around the thumb's
+// metacarpal for the thenar eminence, four along the palm's metacarpals and the forearm's last
+// part at the wrist (22). The palm's and the forearm's hold their palmar half only: the back of
+// a pronated hand faces up at the keys. The skin radii are ratios of hand length measured from the
+// scene's rest mesh (scene/sdf_body.*): the one table of them is in hand_clearance.cpp.
+std::vector<ClearanceCapsule> ClearanceCapsules(const ArmModel& model);
+
+// Keys a hand may enter at a moment: per key (index pitch − 21), bit f set when finger f + 1
+// plays it. A digit's capsules may enter only the keys that digit plays (another finger there
+// would press the key too); the palm's and the wrist's any key the hand plays.
+using PlayedKeys = std::array<std::uint8_t, kNumKeys>;
+
+struct ClearanceOptions {
+  // Every capsule stays this far above the top of any key the hand does not play (m): the skin
+  // goes at most this much past its rest-pose radius under skinning and interpolation.
+  double margin_m = 0.001;
+  // Points checked along each capsule's axis at most this far apart, m.
+  double spacing_m = 0.004;
+  // The step: a capsule counts as clear within tolerance_m of its bound; one within active_m
+  // of it joins the constraints. m.
+  double tolerance_m = 0.0001;
+  double active_m = 0.0005;
+  // Between two poses (key_poses.h) an in-between frame is inserted where the interpolation
+  // takes a capsule more than this deeper into a key than either pose has it, m: less is
+  // within the margin.
+  double interval_slack_m = 0.0005;
+  int max_iterations = 30;
+  int stall_iterations = 4;
+  double max_step_rad = 0.15;
+};
+
+// How deep capsule `index` of `capsules` is inside the keys not in `played` at the pose of
+// `data`, including the margin (m; ≤ 0 when clear), and its deepest axis point in the carrier
+// frame. A point at height y with skin radius r over a key whose top is at horizontal
+// distance h < r needs y ≥ top + √(r² − h²) + margin.
+struct CapsuleDepth {
+  double depth_m = -1.0;
+  Eigen::Vector3d p_J = Eigen::Vector3d::Zero();
+};
+
+class HandClearance {
+ public:
+  HandClearance(const ArmModel& model, const Keyboard& keyboard,
+                const ClearanceOptions& options = {});
+
+  const std::vector<ClearanceCapsule>& capsules() const { return capsules_; }
+  const ClearanceOptions& options() const { return options_; }
+
+  CapsuleDepth Depth(const ArmData& data, int index, const PlayedKeys& played,
+                     double margin_m) const;
+  // The deepest of all capsules (m, ≤ 0 when clear) and which one (or −1).
+  double Deepest(const ArmData& data, const PlayedKeys& played, double margin_m,
+                 int* index = nullptr) const;
+
+  // From q, the least change (the diagonal metric D, rad²-weighted like the IK's method) that
+  // keeps every point target and active height bound of `targets` and lifts every capsule
+  // out of the keys not in `played` (an active set of one-row height constraints, each at its
+  // capsule's deepest point, Jacobian as in ComputePointJacobian). Joints with D = 0 stay, and
+  // points and capsules that only such joints move are left out. Returns true and updates q
+  // when every target is within target_tolerance_m and every capsule clear within
+  // tolerance_m; leaves q unchanged otherwise, and sets `stuck` (when given) to the capsules
+  // still inside then. It gives up when the deepest violation has not shrunk by a tenth in
+  // stall_iterations. With `allowance` (m, per capsule), capsule i need only come up to
+  // allowance[i] of depth (its depth where it cannot be cleared: no deeper than it was).
+  using Allowance = std::array<double, 32>;
+  bool Clear(const KeyPoseTargets& targets, const PlayedKeys& played, const JointVector& D,
+             double target_tolerance_m, JointVector* q, int* iterations = nullptr,
+             const Allowance* allowance = nullptr, std::uint32_t* stuck = nullptr) const;
+
+ private:
+  // The highest point over (x, z) a sphere of radius r must keep its centre at (m), or −inf;
+  // keys whose played bits meet `fingers` do not count.
+  double Floor(double x, double z, double r, const PlayedKeys& played, unsigned fingers) const;
+
+  const ArmModel& model_;
+  const Keyboard& keyboard_;
+  ClearanceOptions options_;
+  double black_front_z_ = 0;  // no black key reaches further toward the player (K, m)
+  std::vector<ClearanceCapsule> capsules_;
+};
+
+}  // namespace ph::solver
