@@ -1,7 +1,7 @@
 # The render job's frame lists, output patterns and resumable frame loop, apart from the
 # program so that tests/apps can drive them.
 add_library(ph_render_job STATIC frame_spec.cpp render_job.cpp)
-target_link_libraries(ph_render_job PUBLIC ph_raytrace ph_core PRIVATE PkgConfig::OIIO)
+target_link_libraries(ph_render_job PUBLIC ph_config ph_raytrace ph_core PRIVATE PkgConfig::OIIO)
 ph_target_defaults(ph_render_job)
 
 # The comparison study's pairs, response sheet and metrics table (`pianohands compare`).

@@ -38,6 +38,7 @@ struct RenderFlags {
   ScoreFlags score;
   MotionConfig motion;  // method, keyframes, interp, hand_config, ignore_given (and fps)
   std::string preset = "preview";
+  std::string render_config;  // a presets file of the user's; empty: the bundled presets
   std::string camera = "overhead";
   std::string scene_config;
   double fps = 0;  // 0: the preset's
@@ -56,8 +57,21 @@ struct RenderFlags {
   double tail_s = 1.0;
   std::string ocio_config;
   bool plan = false;
-  bool denoise = false;
+  bool denoise = false, no_denoise = false;  // neither: the preset's
+  std::string skin;                          // empty: the preset's
+  double shutter_deg = -1;                   // motion blur; < 0: the preset's
+  int shutter_steps = 0;                     // 0: the preset's
+  bool shutter_open_at_frame = false;        // else centred on the frame's time
 };
+
+// "180 deg centred, 5 steps" or "off": the shutter as the EXR header records it.
+std::string ShutterText(const ph::raytrace::ShutterOptions& s, int steps) {
+  if (!s.enabled) return "off";
+  char text[64];
+  std::snprintf(text, sizeof text, "%g deg %s, %d steps", s.angle_deg,
+                s.centred ? "centred" : "opening at the frame", steps);
+  return text;
+}
 
 // Warnings of the score and the solver, once, before any frame: a few lines and a count.
 void PrintWarnings(const std::vector<std::string>& warnings) {
@@ -71,20 +85,29 @@ void PrintWarnings(const std::vector<std::string>& warnings) {
 
 void Run(RenderFlags f) {
   // Settings: the preset, then the flags over it.
-  const RenderPreset& preset = FindRenderPreset(f.preset);
+  const config::RenderPresets presets = f.render_config.empty()
+                                            ? config::DefaultRenderPresets()
+                                            : config::LoadRenderPresets(f.render_config);
+  const RenderPreset& preset = FindRenderPreset(presets, f.preset);
   int width = preset.width, height = preset.height;
   if (!f.resolution.empty()) ParseImageSize(f.resolution, &width, &height);
   const int spp = f.spp > 0 ? f.spp : preset.spp;
   const int max_depth = f.max_depth > 0 ? f.max_depth : preset.max_depth;
   const double fps = f.fps > 0 ? f.fps : preset.fps;
+  const bool denoise = f.no_denoise ? false : (f.denoise || preset.denoise);
+  // Motion blur (issue 6): the bundled film preset 180° over 5 poses, the others off.
+  const double shutter_deg = f.shutter_deg >= 0 ? f.shutter_deg : preset.shutter_deg;
+  const int shutter_steps = f.shutter_steps > 0 ? f.shutter_steps : preset.shutter_steps;
+  const bool surface_skin =
+      f.skin.empty() ? preset.skin == RenderPreset::Skin::kSurface : f.skin == "surface";
   const int threads = DefaultThreadCount(f.threads);
   if (f.output.empty())
     f.output = "out/" + fs::path(f.score.score).stem().string() + "/beauty.%04d.exr";
   const OutputPattern output(f.output);
   const ProgressFormat progress = ParseProgressFormat(f.progress);
-  const scene::SceneOptions look = f.scene_config.empty()
-                                       ? config::DefaultSceneOptions()
-                                       : config::LoadSceneOptions(f.scene_config);
+  scene::SceneOptions look = f.scene_config.empty() ? config::DefaultSceneOptions()
+                                                    : config::LoadSceneOptions(f.scene_config);
+  if (surface_skin) look.skin = scene::SurfaceSkin(look.skin);
 
   // The motion, as `pianohands motion` makes it.
   f.motion.score = f.score.score;
@@ -135,6 +158,7 @@ void Run(RenderFlags f) {
   j["score"] = f.score.score;
   j["score_sha256"] = Sha256OfFile(f.score.score);
   j["options"] = {{"preset", f.preset},
+                  {"render_config", f.render_config},
                   {"camera", f.camera},
                   {"scene_config", f.scene_config},
                   {"as_written", f.score.as_written},
@@ -152,7 +176,17 @@ void Run(RenderFlags f) {
                   {"lead_in_s", f.lead_in_s},
                   {"tail_s", f.tail_s},
                   {"ocio_config", f.ocio_config},
-                  {"denoise", f.denoise}};
+                  {"denoise", denoise},
+                  {"denoise_regression", preset.denoise_regression},
+                  {"skin", surface_skin ? "surface" : "subsurface"},
+                  {"shutter_deg", shutter_deg},
+                  {"shutter_steps", shutter_steps},
+                  {"shutter_open_at_frame", f.shutter_open_at_frame},
+                  {"adaptive",
+                   {{"enabled", preset.adaptive.enabled},
+                    {"min_spp", preset.adaptive.min_spp},
+                    {"target_relative_error", preset.adaptive.target_relative_error},
+                    {"dark_floor", preset.adaptive.dark_floor}}}};
   j["motion"] = ConfigJson(f.motion, motion_options);
   j["frames_per_second"] = fps;
   j["frame_count"] = frame_count;
@@ -184,6 +218,12 @@ void Run(RenderFlags f) {
   ro.seed = f.seed;
   ro.threads = threads;
   ro.path.max_depth = max_depth;
+  ro.adaptive = preset.adaptive;
+  ro.shutter.enabled = shutter_deg > 0 && shutter_steps >= 2;
+  if (ro.shutter.enabled) {
+    ro.shutter.angle_deg = static_cast<float>(shutter_deg);
+    ro.shutter.centred = !f.shutter_open_at_frame;
+  }
   rt::ExrMetadata meta;
   meta.spp = spp;
   meta.seed = f.seed;
@@ -197,7 +237,16 @@ void Run(RenderFlags f) {
                      {"keyframes", f.motion.keyframes},
                      {"interp", f.motion.interp},
                      {"maxDepth", std::to_string(max_depth)},
-                     {"denoise", f.denoise ? "on" : "off"}};
+                     {"denoise", denoise ? "on" : "off"},
+                     {"skin", surface_skin ? "surface" : "subsurface"},
+                     {"shutter", ShutterText(ro.shutter, shutter_steps)}};
+
+  std::optional<rt::DenoiseOptions> denoise_options;
+  if (denoise) {
+    denoise_options.emplace();
+    denoise_options->threads = threads;
+    denoise_options->regression = preset.denoise_regression;
+  }
 
   RenderJobOptions job;
   job.frames = frames;
@@ -206,13 +255,17 @@ void Run(RenderFlags f) {
   job.progress = progress;
   std::fprintf(stderr, "render: %zu of %d frames, %dx%d, %d spp, %d threads -> %s\n", frames.size(),
                frame_count, width, height, spp, threads, f.output.c_str());
-  const RenderJobResult result = RunRenderJob(output, job, [&](const FrameTask& task) {
+  // Each frame's denoising and writing overlap the next frame's build and render.
+  const RenderJobResult result = RunPipelinedRenderJob(output, job, [&](const FrameTask& task) {
     if (!builder) {
       builder =
           std::make_unique<scene::FrameBuilder>(motion, left, right, keyboard, builder_options);
       camera.emplace(builder->Camera(f.camera, static_cast<double>(width) / height), width, height);
     }
-    RenderAndWriteFrame(task, builder->Build(task.time_s), *camera, ro, f.denoise, display, meta);
+    const scene::FrameShutter shutter =
+        scene::MakeFrameShutter(ro.shutter, task.time_s, fps, shutter_steps);
+    return RenderFrameThenFinish(task, builder->Build(task.time_s, shutter), *camera, ro,
+                                 denoise_options, display, meta);
   });
   std::fprintf(stderr, "render: %d frames drawn, %d already complete\n", result.rendered,
                result.skipped);
@@ -225,9 +278,14 @@ void AddRenderCommand(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand(
       "render", "Render the movie's frames of a score (EXR + PNG), resumable; see make_movie.sh");
   AddScoreFlags(cmd, &f->score);
-  cmd->add_option("--preset", f->preset, "Resolution, samples and fps: test, preview or film")
-      ->check(CLI::IsMember({"test", "preview", "film"}))
+  cmd->add_option("--preset", f->preset,
+                  "Size, samples, fps, denoising and skin: test, preview or film (or a preset of "
+                  "--render-config)")
       ->capture_default_str();
+  cmd->add_option("--render-config", f->render_config,
+                  "Presets file (config/render/presets.toml; a preset needs only the keys it "
+                  "changes)")
+      ->check(CLI::ExistingFile);
   cmd->add_option("--camera", f->camera, "Camera preset")
       ->check(CLI::IsMember({"overhead", "player", "side", "closeup-right"}))
       ->capture_default_str();
@@ -273,8 +331,24 @@ void AddRenderCommand(CLI::App& app) {
       ->check(CLI::Range(0.0, 60.0))
       ->capture_default_str();
   cmd->add_option("--ocio-config", f->ocio_config, "OpenColorIO config for the PNGs ($OCIO)");
-  cmd->add_flag("--denoise", f->denoise,
-                "Denoise each frame (the EXR keeps the raw beauty as raw.R/G/B)");
+  CLI::Option* denoise =
+      cmd->add_flag("--denoise", f->denoise,
+                    "Denoise each frame (the EXR keeps the raw beauty as raw.R/G/B); default: the "
+                    "preset's");
+  cmd->add_flag("--no-denoise", f->no_denoise, "Do not denoise, whatever the preset says")
+      ->excludes(denoise);
+  cmd->add_option("--skin", f->skin,
+                  "subsurface (the random walk) or surface (its colour without the walk); "
+                  "default: the preset's")
+      ->check(CLI::IsMember({"subsurface", "surface"}));
+  cmd->add_option("--shutter", f->shutter_deg,
+                  "Motion blur: shutter angle in degrees, 0 off (default: 180 for film, else 0)")
+      ->check(CLI::Range(0.0, 360.0));
+  cmd->add_option("--shutter-steps", f->shutter_steps,
+                  "Poses over the open shutter, 1 (no blur) to 129 (default: 5 for film, else 3)")
+      ->check(CLI::Range(1, 129));
+  cmd->add_flag("--shutter-open-at-frame", f->shutter_open_at_frame,
+                "The shutter opens at each frame's time instead of centring on it");
   cmd->add_flag("--plan", f->plan,
                 "Print the frames to draw and their folder as JSON, and render nothing");
   cmd->callback([f] { Run(*f); });

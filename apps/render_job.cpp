@@ -1,14 +1,14 @@
 // The resumable frame loop of a render job.
 #include "apps/render_job.h"
 
-#include <OpenImageIO/imageio.h>
 #include <unistd.h>
 
 #include <cctype>
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
-#include <map>
+#include <future>
+#include <memory>
 #include <set>
 #include <system_error>
 
@@ -63,32 +63,6 @@ void RemoveStaleTemporaries(const OutputPattern& output, const std::vector<Frame
   }
 }
 
-// Writes an image through `write` under a staging name, reads it back whole, and only then
-// renames it into place: not every image writer reports a full disk (OpenImageIO's PNG
-// writer was seen to close a truncated file without an error).
-void WriteVerified(const std::string& path, const std::function<void(const std::string&)>& write) {
-  const fs::path staging = TemporaryPathFor(path);
-  std::error_code ec;
-  try {
-    write(staging.string());
-    auto in = OIIO::ImageInput::open(staging.string());
-    std::vector<float> pixels;
-    if (in) pixels.resize(static_cast<size_t>(in->spec().image_pixels()) * in->spec().nchannels);
-    if (!in || !in->read_image(0, 0, 0, in->spec().nchannels, OIIO::TypeDesc::FLOAT, pixels.data()))
-      throw Error(SourceLocation{path},
-                  "the written image does not read back (is the disk full?): " +
-                      (in ? in->geterror() : OIIO::geterror()));
-  } catch (...) {
-    fs::remove(staging, ec);
-    throw;
-  }
-  fs::rename(staging, path, ec);
-  if (ec) {
-    fs::remove(staging, ec);
-    throw Error(SourceLocation{path}, "cannot rename the finished image into place");
-  }
-}
-
 void PrintJson(std::FILE* out, const FrameTask& task, double seconds, double eta_s, int done,
                int total) {
   std::fprintf(out,
@@ -122,6 +96,14 @@ void PrepareOutputFolder(const OutputPattern& output) {
 
 RenderJobResult RunRenderJob(const OutputPattern& output, const RenderJobOptions& options,
                              const std::function<void(const FrameTask&)>& render) {
+  return RunPipelinedRenderJob(output, options, [&](const FrameTask& task) {
+    render(task);
+    return FrameFinish();
+  });
+}
+
+RenderJobResult RunPipelinedRenderJob(const OutputPattern& output, const RenderJobOptions& options,
+                                      const std::function<FrameFinish(const FrameTask&)>& render) {
   PrepareOutputFolder(output);
   std::vector<FrameTask> tasks;
   for (int n : options.frames)
@@ -161,16 +143,13 @@ RenderJobResult RunRenderJob(const OutputPattern& output, const RenderJobOptions
   }
   ProgressReporter reporter("render", static_cast<int64_t>(todo.size()), options.progress_out,
                             progress);
-  for (const FrameTask& task : todo) {
-    const double start_s = clock();
-    try {
-      render(task);
-    } catch (const std::exception& e) {
-      reporter.Finish();
-      char head[96];
-      std::snprintf(head, sizeof head, "frame %d (t = %.3f s): ", task.frame, task.time_s);
-      throw Error(head + std::string(e.what()));
-    }
+  auto fail = [&](const FrameTask& task, const std::exception& e) {
+    reporter.Finish();
+    char head[96];
+    std::snprintf(head, sizeof head, "frame %d (t = %.3f s): ", task.frame, task.time_s);
+    throw Error(head + std::string(e.what()));
+  };
+  auto done = [&](const FrameTask& task, double start_s) {
     ++result.rendered;
     char label[64];
     std::snprintf(label, sizeof label, "frame %d", task.frame);
@@ -178,7 +157,40 @@ RenderJobResult RunRenderJob(const OutputPattern& output, const RenderJobOptions
     if (options.progress == ProgressFormat::kJson)
       PrintJson(options.json_out, task, clock() - start_s, reporter.eta_s(), result.rendered,
                 static_cast<int>(todo.size()));
+  };
+  // The finish in flight, of the frame before the one rendering. Its future joins the thread
+  // when destroyed, so that no finish outlives the job even when it throws.
+  std::future<void> pending;
+  const FrameTask* pending_task = nullptr;
+  double pending_start_s = 0;
+  auto complete_pending = [&] {
+    if (!pending.valid()) return;
+    try {
+      pending.get();
+    } catch (const std::exception& e) {
+      fail(*pending_task, e);
+    }
+    done(*pending_task, pending_start_s);
+  };
+  for (const FrameTask& task : todo) {
+    const double start_s = clock();
+    FrameFinish finish;
+    try {
+      finish = render(task);
+    } catch (const std::exception& e) {
+      complete_pending();  // the earlier frame's own failure comes first
+      fail(task, e);
+    }
+    complete_pending();
+    if (finish) {
+      pending = std::async(std::launch::async, std::move(finish));
+      pending_task = &task;
+      pending_start_s = start_s;
+    } else {
+      done(task, start_s);
+    }
   }
+  complete_pending();
   reporter.Finish();
   return result;
 }
@@ -190,25 +202,29 @@ void WriteFrameFiles(const FrameTask& task, const raytrace::Film& film,
   meta.time_s = task.time_s;
   meta.camera = &camera;
   meta.reproducible = true;
-  // The EXR first: a frame counts as complete only when its PNG exists too.
-  WriteVerified(task.exr_path, [&](const std::string& p) { raytrace::WriteExr(p, film, meta); });
+  // The EXR first: a frame counts as complete only when its PNG exists too. Both writers
+  // encode in memory and rename a checked write into place, so no read-back is needed.
+  raytrace::WriteExr(task.exr_path, film, meta);
   // The picture is the denoised beauty when the film has one (WriteExr stores it as R, G, B).
   const bool denoised = film.denoised.size() == film.beauty.size();
   const std::vector<uint8_t> rgb =
       display.Apply(denoised ? film.denoised : film.beauty, film.width, film.height);
-  WriteVerified(task.png_path,
-                [&](const std::string& p) { raytrace::WritePng(p, film.width, film.height, rgb); });
+  raytrace::WritePng(task.png_path, film.width, film.height, rgb);
 }
 
 const RenderPreset& FindRenderPreset(const std::string& name) {
-  static const std::map<std::string, RenderPreset> presets = {
-      {"test", {64, 36, 2, 3, 10}},
-      {"preview", {640, 360, 16, 4, 30}},
-      {"film", {1920, 1080, 256, 8, 30}},
-  };
+  static const config::RenderPresets bundled = config::DefaultRenderPresets();
+  return FindRenderPreset(bundled, name);
+}
+
+const RenderPreset& FindRenderPreset(const config::RenderPresets& presets,
+                                     const std::string& name) {
   const auto it = presets.find(name);
-  if (it == presets.end()) throw Error("unknown preset '" + name + "'; use test, preview or film");
-  return it->second;
+  if (it != presets.end()) return it->second;
+  std::string choices;
+  for (const auto& [known, preset] : presets)
+    choices += (choices.empty() ? "" : ", ") + known;
+  throw Error("--preset: unknown preset '" + name + "'; use one of " + choices);
 }
 
 void ParseImageSize(const std::string& s, int* w, int* h) {
@@ -227,16 +243,28 @@ void RenderAndWriteFrame(const FrameTask& task, const raytrace::Scene& scene,
                          const raytrace::Camera& camera, raytrace::RenderOptions options,
                          bool denoise, const raytrace::DisplayTransform& display,
                          raytrace::ExrMetadata meta) {
+  std::optional<raytrace::DenoiseOptions> denoise_options;
+  if (denoise) {
+    denoise_options.emplace();
+    denoise_options->threads = options.threads;
+  }
+  RenderFrameThenFinish(task, scene, camera, options, denoise_options, display, std::move(meta))();
+}
+
+FrameFinish RenderFrameThenFinish(const FrameTask& task, const raytrace::Scene& scene,
+                                  const raytrace::Camera& camera, raytrace::RenderOptions options,
+                                  std::optional<raytrace::DenoiseOptions> denoise,
+                                  const raytrace::DisplayTransform& display,
+                                  raytrace::ExrMetadata meta) {
   options.frame = static_cast<uint32_t>(task.frame);
   raytrace::RenderStats stats;
-  raytrace::Film film = raytrace::Render(scene, camera, options, &stats);
-  if (denoise) {
-    raytrace::DenoiseOptions denoise_options;
-    denoise_options.threads = options.threads;
-    film.denoised = raytrace::Denoise(film, denoise_options);
-  }
+  // Shared so that the finish stays copyable, as std::function wants.
+  auto film = std::make_shared<raytrace::Film>(raytrace::Render(scene, camera, options, &stats));
   meta.non_finite = stats.non_finite;
-  WriteFrameFiles(task, film, camera, display, meta);
+  return [task, film, &camera, denoise, &display, meta] {
+    if (denoise) film->denoised = raytrace::Denoise(*film, *denoise);
+    WriteFrameFiles(task, *film, camera, display, meta);
+  };
 }
 
 }  // namespace ph::apps

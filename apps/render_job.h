@@ -4,12 +4,15 @@
 
 #include <cstdio>
 #include <functional>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include "apps/frame_spec.h"
+#include "config/scene_config.h"
 #include "raytrace/camera.h"
+#include "raytrace/denoiser.h"
 #include "raytrace/display.h"
 #include "raytrace/film.h"
 #include "raytrace/image_io.h"
@@ -58,23 +61,34 @@ void PrepareOutputFolder(const OutputPattern& output);
 RenderJobResult RunRenderJob(const OutputPattern& output, const RenderJobOptions& options,
                              const std::function<void(const FrameTask&)>& render);
 
+// The rest of a frame's work after its render (denoising, writing the files); empty when none.
+using FrameFinish = std::function<void()>;
+
+// RunRenderJob with each frame in two parts: `render` draws the frame and returns its finish,
+// which runs on a second thread while `render` draws the next frame (one finish at a time, in
+// frame order), so that the single-threaded writing does not leave a core idle. A frame counts
+// as done when its finish returns; an exception from either part stops the run as above, after
+// the finish in flight has ended, naming the earliest frame that failed.
+RenderJobResult RunPipelinedRenderJob(const OutputPattern& output, const RenderJobOptions& options,
+                                      const std::function<FrameFinish(const FrameTask&)>& render);
+
 // Writes one rendered frame: the EXR (with the frame number, its time and `meta`, without the
 // render time and date so that a rerun gives the same bytes), then the PNG of the beauty (the
-// denoised one when the film has it) through `display`. Each is written under a temporary
-// name, read back whole and only then renamed into place.
+// denoised one when the film has it) through `display`. Each is encoded in memory and written
+// under a temporary name, renamed into place only when every byte reached the file
+// (raytrace/image_io.h), so that neither is ever left truncated.
 void WriteFrameFiles(const FrameTask& task, const raytrace::Film& film,
                      const raytrace::Camera& camera, const raytrace::DisplayTransform& display,
                      raytrace::ExrMetadata meta);
 
-// What a --preset sets unless a flag says otherwise: image size (px), samples per pixel, the
-// longest path (segments) and frames per second. Shared by `render` and `compare`.
-struct RenderPreset {
-  int width, height, spp, max_depth;
-  double fps;
-};
+// What a --preset sets unless a flag says otherwise (config/render/presets.toml). Shared by
+// `render` and `compare`.
+using RenderPreset = config::RenderPreset;
 
-// "test", "preview" or "film"; ph::Error naming the choices otherwise.
+// The bundled preset "test", "preview" or "film"; ph::Error naming the choices otherwise.
 const RenderPreset& FindRenderPreset(const std::string& name);
+// The same among `presets` (e.g. a --render-config file's).
+const RenderPreset& FindRenderPreset(const config::RenderPresets& presets, const std::string& name);
 
 // "WxH" into width and height (px, 1..16384); ph::Error quoting the text otherwise.
 void ParseImageSize(const std::string& text, int* width, int* height);
@@ -85,5 +99,15 @@ void RenderAndWriteFrame(const FrameTask& task, const raytrace::Scene& scene,
                          const raytrace::Camera& camera, raytrace::RenderOptions options,
                          bool denoise, const raytrace::DisplayTransform& display,
                          raytrace::ExrMetadata meta);
+
+// RenderAndWriteFrame in the two parts of RunPipelinedRenderJob: renders now, and returns the
+// denoising (with `denoise`, none when empty) and writing, which hold what they need (the film,
+// copies of the options and `meta`) but refer to `camera` and `display`, which must outlive
+// the finish.
+FrameFinish RenderFrameThenFinish(const FrameTask& task, const raytrace::Scene& scene,
+                                  const raytrace::Camera& camera, raytrace::RenderOptions options,
+                                  std::optional<raytrace::DenoiseOptions> denoise,
+                                  const raytrace::DisplayTransform& display,
+                                  raytrace::ExrMetadata meta);
 
 }  // namespace ph::apps

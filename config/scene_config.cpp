@@ -48,12 +48,15 @@ std::string Range(double lo, double hi) {
 // the rest.
 class Reader {
  public:
+  // `keys_file` is the bundled file an unknown key's message points to.
   Reader(const toml::table& table, std::string file, std::string prefix,
-         std::filesystem::path base_dir)
+         std::filesystem::path base_dir,
+         std::string keys_file = "config/scene/default.toml for the keys a scene file takes")
       : table_(table),
         file_(std::move(file)),
         prefix_(std::move(prefix)),
-        base_dir_(std::move(base_dir)) {}
+        base_dir_(std::move(base_dir)),
+        keys_file_(std::move(keys_file)) {}
 
   void Number(std::string_view key, double* out, double lo, double hi) {
     const toml::node* node = Use(key);
@@ -121,7 +124,7 @@ class Reader {
     if (node == nullptr) return;
     const auto* t = node->as_table();
     if (t == nullptr) Fail(*node, std::string(key) + " must be a table");
-    Reader sub(*t, file_, prefix_ + std::string(key) + ".", base_dir_);
+    Reader sub(*t, file_, prefix_ + std::string(key) + ".", base_dir_, keys_file_);
     visit(sub);
     sub.Finish();
   }
@@ -139,8 +142,7 @@ class Reader {
     for (auto&& [key, node] : table_) {
       if (used_.count(std::string(key.str())) == 0) {
         throw Error(Where(key.source(), file_),
-                    "unknown key '" + prefix_ + std::string(key.str()) +
-                        "'; see config/scene/default.toml for the keys a scene file takes");
+                    "unknown key '" + prefix_ + std::string(key.str()) + "'; see " + keys_file_);
       }
     }
   }
@@ -170,6 +172,7 @@ class Reader {
   std::string file_;
   std::string prefix_;
   std::filesystem::path base_dir_;
+  std::string keys_file_;
   std::set<std::string> used_;
 };
 
@@ -364,6 +367,33 @@ void VisitScene(Io& io, T& o) {
   });
 }
 
+constexpr std::pair<const char*, RenderPreset::Skin> kSkinModels[] = {
+    {"subsurface", RenderPreset::Skin::kSubsurface}, {"surface", RenderPreset::Skin::kSurface}};
+
+template <typename Io, typename T>
+void VisitRenderPreset(Io& io, T& p) {
+  io.Integer("width", &p.width, 1, 16384);
+  io.Integer("height", &p.height, 1, 16384);
+  io.Integer("spp", &p.spp, 1, 1 << 16);
+  io.Integer("max_depth", &p.max_depth, 1, 64);
+  io.Number("fps", &p.fps, 1, 240);
+  io.Bool("denoise", &p.denoise);
+  io.Bool("denoise_regression", &p.denoise_regression);
+  io.Enum("skin", &p.skin, kSkinModels);
+  io.Number("shutter_deg", &p.shutter_deg, 0, 360);
+  io.Integer("shutter_steps", &p.shutter_steps, 1, 129);
+  io.Table("adaptive", [&](auto& a) {
+    a.Bool("enabled", &p.adaptive.enabled);
+    a.Integer("min_spp", &p.adaptive.min_spp, 1, 1 << 20);
+    a.Number("target_relative_error", &p.adaptive.target_relative_error, 1e-6, 10);
+    a.Number("dark_floor", &p.adaptive.dark_floor, 0, 1e6);
+  });
+  io.Validate([&] {
+    if (p.adaptive.enabled && p.adaptive.min_spp > p.spp)
+      throw Error("adaptive.min_spp must not exceed spp");
+  });
+}
+
 }  // namespace
 
 scene::SceneOptions ParseSceneOptions(std::string_view text, const std::string& source_name,
@@ -397,6 +427,76 @@ std::string SceneOptionsToToml(const scene::SceneOptions& options) {
   toml::table root;
   Writer writer(&root);
   VisitScene(writer, options);
+  std::ostringstream out;
+  out << root << "\n";
+  return out.str();
+}
+
+RenderPresets ParseRenderPresets(std::string_view text, const std::string& source_name) {
+  toml::table root;
+  try {
+    root = toml::parse(text, source_name);
+  } catch (const toml::parse_error& e) {
+    throw Error(Where(e.source(), source_name), std::string(e.description()));
+  }
+  RenderPresets presets = DefaultRenderPresets();
+  const RenderPreset fresh = presets.at("preview");
+  Reader reader(root, source_name, "", ".",
+                "config/render/presets.toml for the keys a preset takes");
+  for (auto&& [key, node] : root) {
+    const std::string name(key.str());
+    if (node.as_table() == nullptr)
+      throw Error(Where(node.source(), source_name),
+                  "'" + name + "' must be a table: [" + name + "] and the preset's keys");
+    RenderPreset& preset = presets.try_emplace(name, fresh).first->second;
+    reader.Table(name, [&](auto& t) { VisitRenderPreset(t, preset); });
+  }
+  reader.Finish();
+  return presets;
+}
+
+RenderPresets LoadRenderPresets(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw Error(SourceLocation{path.string()}, "cannot open the render presets file");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return ParseRenderPresets(text.str(), path.string());
+}
+
+RenderPresets DefaultRenderPresets() {
+  using Skin = RenderPreset::Skin;
+  RenderPreset test;
+  test.width = 64;
+  test.height = 36;
+  test.spp = 2;
+  test.max_depth = 3;
+  test.fps = 10;
+  RenderPreset preview;
+  preview.width = 480;
+  preview.height = 270;
+  preview.spp = 2;
+  preview.max_depth = 3;
+  preview.fps = 30;
+  preview.denoise = true;
+  preview.denoise_regression = false;
+  preview.skin = Skin::kSurface;
+  RenderPreset film;
+  film.width = 1920;
+  film.height = 1080;
+  film.spp = 32;
+  film.max_depth = 8;
+  film.fps = 30;
+  film.denoise = true;
+  film.shutter_deg = 180;
+  film.shutter_steps = 5;
+  return {{"test", test}, {"preview", preview}, {"film", film}};
+}
+
+std::string RenderPresetsToToml(const RenderPresets& presets) {
+  toml::table root;
+  Writer writer(&root);
+  for (const auto& entry : presets)
+    writer.Table(entry.first, [&](auto& t) { VisitRenderPreset(t, entry.second); });
   std::ostringstream out;
   out << root << "\n";
   return out.str();

@@ -3,9 +3,11 @@
 #pragma once
 
 #include <filesystem>
+#include <map>
 #include <string>
 #include <string_view>
 
+#include "raytrace/render.h"
 #include "scene/look.h"
 
 namespace ph::config {
@@ -27,5 +29,42 @@ scene::SceneOptions DefaultSceneOptions();
 // Every key of `options` as TOML that ParseSceneOptions reads back to the same values: the
 // effective configuration to write next to an output.
 std::string SceneOptionsToToml(const scene::SceneOptions& options);
+
+// What `pianohands render --preset NAME` (and `compare`) set unless a flag says otherwise
+// (config/render/presets.toml).
+struct RenderPreset {
+  enum class Skin {
+    kSubsurface,  // the skin slot as the scene file says: the random walk under the surface
+    kSurface,     // scene::SurfaceSkin: the same colour and coat without the walk (previews)
+  };
+  int width = 640, height = 360;  // image size, px
+  int spp = 16;                   // samples per pixel (the maximum with adaptive sampling)
+  int max_depth = 4;              // the longest path, segments
+  double fps = 30;                // frames per second
+  bool denoise = false;           // denoise every frame (the EXR keeps the raw beauty too)
+  // The denoiser's regression stage (raytrace::DenoiseOptions::regression), over the à-trous
+  // passes: cleaner, but several times their cost.
+  bool denoise_regression = true;
+  Skin skin = Skin::kSubsurface;
+  double shutter_deg = 0;  // motion blur: the shutter angle, deg of the frame interval (0: off)
+  int shutter_steps = 3;   // times per frame the moving geometry is posed at (2.. with a shutter)
+  raytrace::AdaptiveOptions adaptive;  // off unless adaptive.enabled
+};
+
+// Presets by name.
+using RenderPresets = std::map<std::string, RenderPreset>;
+
+// Reads a presets file: a table per preset. A preset of the bundled ones keeps their values for
+// the keys it leaves out, a new one those of "preview". Unknown keys, wrong types and values
+// out of range throw ph::Error with file:line:col.
+RenderPresets LoadRenderPresets(const std::filesystem::path& path);
+RenderPresets ParseRenderPresets(std::string_view text, const std::string& source_name);
+
+// The bundled presets, test, preview and film (a test checks that config/render/presets.toml
+// says the same).
+RenderPresets DefaultRenderPresets();
+
+// Every key of every preset as TOML that ParseRenderPresets reads back to the same values.
+std::string RenderPresetsToToml(const RenderPresets& presets);
 
 }  // namespace ph::config

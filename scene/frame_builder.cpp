@@ -1,10 +1,13 @@
-// The per-frame scene: skin both arms by their bones at q(t), turn the keys, refit, commit.
+// The per-frame scene: skin both arms by their bones at q(t) (at each shutter step when blurred),
+// turn the keys, refit, commit.
 #include "scene/frame_builder.h"
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
 #include "core/check.h"
+#include "core/error.h"
 #include "scene/camera_rig.h"
 #include "scene/played_range.h"
 #include "scene/skeleton.h"
@@ -32,6 +35,11 @@ void ToWorld(const raytrace::Transform& X_WK, std::vector<raytrace::Vec3>* p,
     v = Normalize(X_WK.Vector(v));
 }
 
+// Bitwise equality: a mesh whose vertices are the same bits at every step does not move.
+bool SameBits(const std::vector<raytrace::Vec3>& a, const std::vector<raytrace::Vec3>& b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(a[0])) == 0;
+}
+
 bool IsIdentity(const raytrace::Transform& X) {
   const raytrace::Transform I;
   for (int r = 0; r < 3; ++r) {
@@ -43,6 +51,20 @@ bool IsIdentity(const raytrace::Transform& X) {
 }
 
 }  // namespace
+
+double FrameShutter::StepTime(int k) const {
+  PH_CHECK(k >= 0 && k < steps);
+  if (steps == 1) return open_s;
+  // The last step is the close exactly, not open + (close − open) rounded.
+  return k == steps - 1 ? close_s : open_s + (close_s - open_s) * k / (steps - 1);
+}
+
+FrameShutter MakeFrameShutter(const raytrace::ShutterOptions& shutter, double t_s, double fps,
+                              int steps) {
+  if (!shutter.enabled || steps < 2) return {t_s, t_s, 1};
+  PH_CHECK(fps > 0);
+  return {shutter.Open(t_s, fps), shutter.Close(t_s, fps), steps};
+}
 
 raytrace::Transform ToTransform(const Eigen::Isometry3d& X) {
   raytrace::Transform t;
@@ -115,43 +137,138 @@ void FrameBuilder::FindPlayedRange() {
     range_[a] = PlayedPitchRange(motion_, *arms_[a].model, keyboard_);
 }
 
-void FrameBuilder::PoseArm(double t_s, solver::Side side, Arm* arm) {
-  ArmFrame& frame = arm->frame;
-  frame.q = motion_.Sample(side, t_s);
-  const BonePoses posed = ComputeBonePoses(*arm->model, frame.q);
-  const BonePoses skinning = ComputeSkinningTransforms(arm->rest, posed);
-  arm->skin->Apply(skinning, &frame.skin_positions, &frame.skin_normals);
-  arm->sleeve->Apply(skinning, &frame.sleeve_positions, &frame.sleeve_normals);
+void FrameBuilder::PoseArm(double t_s, solver::Side side, const Arm& arm, ArmFrame* frame,
+                           NailTransforms* nails) const {
+  frame->q = motion_.Sample(side, t_s);
+  const BonePoses posed = ComputeBonePoses(*arm.model, frame->q);
+  const BonePoses skinning = ComputeSkinningTransforms(arm.rest, posed);
+  arm.skin->Apply(skinning, &frame->skin_positions, &frame->skin_normals);
+  arm.sleeve->Apply(skinning, &frame->sleeve_positions, &frame->sleeve_normals);
   solver::ArmData data;
-  solver::ForwardKinematics(*arm->model, frame.q, &data);
-  for (int f = 0; f < solver::kNumFingers; ++f)
-    frame.pads_K[f] = data.p_KP[f];
-
-  std::vector<raytrace::Vec3> p = frame.skin_positions, n = frame.skin_normals;
-  std::vector<raytrace::Vec3> sp = frame.sleeve_positions, sn = frame.sleeve_normals;
-  if (!IsIdentity(options_.X_WK)) {
-    ToWorld(options_.X_WK, &p, &n);
-    ToWorld(options_.X_WK, &sp, &sn);
-  }
-  scene_->UpdateMesh(arm->skin_mesh, std::move(p), std::move(n));
-  scene_->UpdateMesh(arm->sleeve_mesh, std::move(sp), std::move(sn));
+  solver::ForwardKinematics(*arm.model, frame->q, &data);
   for (int f = 0; f < solver::kNumFingers; ++f) {
-    const int bone = arm->meshes.nails[f].bone_hint.front();
-    scene_->SetInstanceTransform(arm->nail_instances[f],
-                                 options_.X_WK * ToTransform(skinning[bone]));
+    frame->pads_K[f] = data.p_KP[f];
+    const int bone = arm.meshes.nails[f].bone_hint.front();
+    (*nails)[f] = options_.X_WK * ToTransform(skinning[bone]);
+  }
+}
+
+void FrameBuilder::UploadArm(Arm* arm) {
+  const std::vector<ArmFrame>& steps = arm->steps;
+  const size_t n = steps.size();
+  // Skin and sleeve move together with the bones, but a resting hand under a moving forearm
+  // would not: each is checked on its own, and what stays put stays single-step (cheaper to
+  // build and to trace).
+  bool skin_moves = false, sleeve_moves = false;
+  for (size_t k = 1; k < n; ++k) {
+    skin_moves |= !SameBits(steps[k].skin_positions, steps[0].skin_positions);
+    sleeve_moves |= !SameBits(steps[k].sleeve_positions, steps[0].sleeve_positions);
+  }
+  auto upload = [&](int mesh, bool moves, std::vector<raytrace::Vec3> ArmFrame::*positions,
+                    std::vector<raytrace::Vec3> ArmFrame::*normals) {
+    std::vector<std::vector<raytrace::Vec3>> p(moves ? n : 1), nn(moves ? n : 1);
+    for (size_t k = 0; k < p.size(); ++k) {
+      p[k] = steps[k].*positions;
+      nn[k] = steps[k].*normals;
+      if (!IsIdentity(options_.X_WK)) ToWorld(options_.X_WK, &p[k], &nn[k]);
+    }
+    if (moves) {
+      scene_->UpdateMesh(mesh, std::move(p), std::move(nn));
+    } else {
+      scene_->UpdateMesh(mesh, std::move(p[0]), std::move(nn[0]));
+    }
+  };
+  upload(arm->skin_mesh, skin_moves, &ArmFrame::skin_positions, &ArmFrame::skin_normals);
+  upload(arm->sleeve_mesh, sleeve_moves, &ArmFrame::sleeve_positions, &ArmFrame::sleeve_normals);
+  for (int f = 0; f < solver::kNumFingers; ++f) {
+    std::vector<raytrace::Transform> X_WN(n);
+    bool moves = false;
+    for (size_t k = 0; k < n; ++k) {
+      X_WN[k] = arm->nail_steps[k][f];
+      moves |= std::memcmp(&X_WN[k], &X_WN[0], sizeof(raytrace::Transform)) != 0;
+    }
+    if (moves) {
+      scene_->SetInstanceTransform(arm->nail_instances[f], X_WN);
+    } else {
+      scene_->SetInstanceTransform(arm->nail_instances[f], X_WN[0]);
+    }
+  }
+}
+
+void FrameBuilder::TurnKeys() {
+  const size_t n = depression_steps_.size();
+  for (int i = 0; i < solver::kNumKeys; ++i) {
+    const int pitch = solver::kLowestPitch + i;
+    bool moves = false;
+    for (size_t k = 1; k < n; ++k)
+      moves |= depression_steps_[k][i] != depression_steps_[0][i];
+    if (!moves) {
+      scene_->SetInstanceTransform(piano_->instance(pitch),
+                                   piano_->KeyTransform(pitch, depression_steps_[0][i]));
+      continue;
+    }
+    std::vector<raytrace::Transform> X_WM(n);
+    for (size_t k = 0; k < n; ++k)
+      X_WM[k] = piano_->KeyTransform(pitch, depression_steps_[k][i]);
+    scene_->SetInstanceTransform(piano_->instance(pitch), X_WM);
   }
 }
 
 const raytrace::Scene& FrameBuilder::Build(double t_s) {
-  PoseArm(t_s, solver::Side::kLeft, &arms_[0]);
-  PoseArm(t_s, solver::Side::kRight, &arms_[1]);
-  std::array<Eigen::Vector3d, 2 * solver::kNumFingers> pads;
-  for (int f = 0; f < solver::kNumFingers; ++f) {
-    pads[f] = arms_[0].frame.pads_K[f];
-    pads[solver::kNumFingers + f] = arms_[1].frame.pads_K[f];
+  return Build(t_s, FrameShutter{t_s, t_s, 1});
+}
+
+const raytrace::Scene& FrameBuilder::Build(double t_s, const FrameShutter& shutter) {
+  if (shutter.steps < 1 || shutter.steps > 129 || !std::isfinite(shutter.open_s) ||
+      !std::isfinite(shutter.close_s) || !(shutter.close_s >= shutter.open_s)) {
+    throw Error("frame shutter: 1 to 129 steps over a finite interval with close >= open");
   }
-  depressions_ = solver::KeyDepressions(keyboard_, pads);
-  piano_->SetKeyDepressions(depressions_);
+  // The step times. A step within a nanosecond of the frame's time is taken at it exactly, so
+  // that the frame's own pose is one of the steps when the shutter is centred (odd steps) or
+  // opens at the frame: then arm() and key_depressions() cost nothing more.
+  const int n = shutter.steps;
+  step_times_.resize(n);
+  int frame_step = -1;
+  for (int k = 0; k < n; ++k) {
+    step_times_[k] = n == 1 ? t_s : shutter.StepTime(k);
+    if (std::abs(step_times_[k] - t_s) <= 1e-9) {
+      step_times_[k] = t_s;
+      frame_step = k;
+    }
+  }
+
+  // Pose both arms at every step, and at the frame's time when it is not one of them.
+  for (int a = 0; a < 2; ++a) {
+    const solver::Side side = a == 0 ? solver::Side::kLeft : solver::Side::kRight;
+    Arm& arm = arms_[a];
+    arm.steps.resize(n);
+    arm.nail_steps.resize(n);
+    for (int k = 0; k < n; ++k)
+      PoseArm(step_times_[k], side, arm, &arm.steps[k], &arm.nail_steps[k]);
+    if (frame_step >= 0) {
+      arm.frame = arm.steps[frame_step];
+    } else {
+      NailTransforms unused;
+      PoseArm(t_s, side, arm, &arm.frame, &unused);
+    }
+    UploadArm(&arm);
+  }
+
+  // The keys under the pads of both hands at every step.
+  auto depressions = [&](const ArmFrame& l, const ArmFrame& r) {
+    std::array<Eigen::Vector3d, 2 * solver::kNumFingers> pads;
+    for (int f = 0; f < solver::kNumFingers; ++f) {
+      pads[f] = l.pads_K[f];
+      pads[solver::kNumFingers + f] = r.pads_K[f];
+    }
+    return solver::KeyDepressions(keyboard_, pads);
+  };
+  depression_steps_.resize(n);
+  for (int k = 0; k < n; ++k)
+    depression_steps_[k] = depressions(arms_[0].steps[k], arms_[1].steps[k]);
+  depressions_ =
+      frame_step >= 0 ? depression_steps_[frame_step] : depressions(arms_[0].frame, arms_[1].frame);
+  TurnKeys();
   scene_->Commit();
   return *scene_;
 }

@@ -44,6 +44,18 @@ MaterialSpec::operator raytrace::MaterialParams() const {
   return MakeMaterialParams(*this);
 }
 
+MaterialSpec SurfaceSkin(const MaterialSpec& skin) {
+  if (skin.kind != MaterialKind::kSkin) return skin;
+  const raytrace::Material walk(MakeMaterialParams(skin));
+  MaterialSpec s = skin;
+  s.kind = MaterialKind::kCoated;
+  // MakeMaterialParams gives the walk measured coefficients, which ignore the base colour
+  // and texture: its reflectance is one colour.
+  s.base_color = walk.SubsurfaceAlbedo(raytrace::TextureContext{});
+  s.texture = TextureSpec{};
+  return s;
+}
+
 // The key tops: a thin clear coat over a warm white, mottled at the scale of a few mm (aged
 // acrylic "ivory"); a bit rougher than the raytrace preset so that the softboxes spread.
 MaterialSpec IvorySpec() {

@@ -54,6 +54,12 @@ MaterialSpec NailSpec();     // fingernails
 MaterialSpec SleeveSpec();   // the shirt sleeve and cuff
 MaterialSpec FloorSpec();    // the studio floor
 
+// The skin slot without its subsurface walk, for quick previews: a coated diffuse material whose
+// base is the walk's diffuse reflectance (raytrace::Material::SubsurfaceAlbedo), so that the
+// hands keep the colour of the full render, under the same coat (roughness, IOR). A spec of
+// another kind than kSkin is returned unchanged.
+MaterialSpec SurfaceSkin(const MaterialSpec& skin);
+
 // The piano's case and key shapes around solver::Keyboard's layout, all in frame K (m; y up,
 // the white key tops at y = 0, the front edge of the keys at z = 0, the hinge at z = −0.15).
 struct PianoOptions {

@@ -1,7 +1,13 @@
 #!/usr/bin/env bash
 # Installs every Debian 12 package pianohands needs to build, test and make movies.
 # Idempotent: packages already present are left alone. Run as root (or with sudo available).
+#   scripts/setup.sh [--demo]
+# --demo installs only what scripts/demo.sh needs (build pianohands, render, make the movie):
+# not clang, Blender, Slurm, MuseScore, Node.js and the glTF validator of the test suite.
 set -euo pipefail
+
+demo=0
+[ "${1:-}" = "--demo" ] && demo=1
 
 packages=(
   # toolchain
@@ -26,6 +32,18 @@ packages=(
   nodejs blender python3-numpy
 )
 
+# What scripts/demo.sh needs: the build (the tests' GoogleTest and Google Benchmark too, which
+# the CMake configuration looks for), the Filmic config of the PNGs, and the movie's tools.
+demo_packages=(
+  build-essential cmake ninja-build pkg-config git
+  libeigen3-dev libpugixml-dev libzip-dev zipcmp zipmerge ziptool libcli11-dev
+  libtomlplusplus-dev nlohmann-json3-dev libtinygltf-dev libspdlog-dev libfmt-dev
+  libembree-dev libopenimageio-dev openimageio-tools libopenexr-dev libopencolorio-dev
+  libgtest-dev libgmock-dev libbenchmark-dev
+  ffmpeg fluidsynth fluid-soundfont-gm fonts-dejavu-core blender-data jq
+)
+if [ "$demo" = 1 ]; then packages=("${demo_packages[@]}"); fi
+
 sudo_cmd=()
 if [ "$(id -u)" -ne 0 ]; then sudo_cmd=(sudo); fi
 
@@ -44,6 +62,8 @@ else
   "${sudo_cmd[@]}" apt-get update -q
   "${sudo_cmd[@]}" apt-get install -y -q --no-install-recommends "${missing[@]}"
 fi
+
+[ "$demo" = 1 ] && exit 0
 
 # The Khronos glTF validator for tests/scene/gltf_validate.js, from the npm registry. Debian's
 # nodejs needs its separate npm package; NodeSource's nodejs (on some images) brings npm itself,

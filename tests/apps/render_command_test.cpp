@@ -6,6 +6,7 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <string>
 
 #include "tests/test_util.h"
@@ -75,10 +76,17 @@ TEST(RenderCommand, BadInputFailsWithAMessageAndNoFrame) {
   const fs::path log = dir / "log";
   const std::string out = " -o " + (dir / "b.%04d.exr").string();
   const std::string score = " " + Score().string() + " --preset test";
+  const fs::path bad_presets = dir.string() + "_presets.toml";
+  std::ofstream(bad_presets) << "[test]\nspp = 0\n";
   struct Case {
     std::string args, message;
   };
   const Case cases[] = {
+      {"render " + Score().string() + " --preset bogus" + out, "unknown preset 'bogus'"},
+      {"render" + score + " --render-config " + bad_presets.string() + out,
+       bad_presets.string() + ":2:7: test.spp must be"},
+      {"render" + score + " --denoise --no-denoise" + out, "--no-denoise"},
+      {"render" + score + " --skin waxy" + out, "--skin"},
       {"render no/such/score.musicxml" + out, "no/such/score.musicxml"},
       {"render" + score + " --frames 1-3,x" + out, "'x'"},
       {"render" + score + " --frames 1-100000" + out, "'1-100000'"},
@@ -96,6 +104,51 @@ TEST(RenderCommand, BadInputFailsWithAMessageAndNoFrame) {
   }
   for (const auto& e : fs::directory_iterator(dir))
     EXPECT_EQ(e.path().filename(), "log") << "left behind: " << e.path();
+}
+
+// A presets file of the user's: a new preset with its own size, denoising and skin, which the
+// record and the EXR state; flags still override it.
+TEST(RenderCommand, AUsersPresetsFileAndFlagsOverIt) {
+  const fs::path dir = fs::path(::testing::TempDir()) / "render_command_presets";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const fs::path presets = dir / "presets.toml";
+  std::ofstream(presets) << "[tiny]\nwidth = 16\nheight = 10\nspp = 1\nfps = 10\n"
+                            "denoise = true\nskin = \"surface\"\n";
+  const std::string base = "render " + Score().string() + " --render-config " + presets.string() +
+                           " --preset tiny --frames 2 --progress quiet";
+  const fs::path log = dir / "log";
+  ASSERT_EQ(RunProgram(base + " -o " + (dir / "a/b.%04d.exr").string(), log), 0)
+      << testing::ReadFile(log);
+  const nlohmann::json a = nlohmann::json::parse(testing::ReadFile(dir / "a/render.json"));
+  EXPECT_EQ(a["options"]["preset"], "tiny");
+  EXPECT_EQ(a["options"]["width"], 16);
+  EXPECT_EQ(a["options"]["height"], 10);
+  EXPECT_EQ(a["options"]["denoise"], true);
+  EXPECT_EQ(a["options"]["skin"], "surface");
+  EXPECT_EQ(a["frames_per_second"], 10.0);
+  auto in = OIIO::ImageInput::open((dir / "a/b.0002.exr").string());
+  ASSERT_TRUE(in);
+  EXPECT_EQ(in->spec().width, 16);
+  EXPECT_EQ(in->spec().get_string_attribute("pianohands:denoise"), "on");
+  EXPECT_EQ(in->spec().get_string_attribute("pianohands:skin"), "surface");
+  EXPECT_NE(in->spec().channelindex("raw.R"), -1);  // the denoised frame keeps the raw beauty
+  // The skin written beside the frames is the surface one the frames show.
+  const std::string look = testing::ReadFile(dir / "a/scene.toml");
+  const size_t skin = look.find("[player.skin]");
+  ASSERT_NE(skin, std::string::npos);
+  EXPECT_EQ(look.substr(look.find("kind = ", skin), 15), "kind = 'coated'");
+
+  ASSERT_EQ(RunProgram(base + " --no-denoise --skin subsurface --spp 2 -o " +
+                           (dir / "b/b.%04d.exr").string(),
+                       log),
+            0)
+      << testing::ReadFile(log);
+  const nlohmann::json b = nlohmann::json::parse(testing::ReadFile(dir / "b/render.json"));
+  EXPECT_EQ(b["options"]["denoise"], false);
+  EXPECT_EQ(b["options"]["skin"], "subsurface");
+  EXPECT_EQ(b["options"]["spp"], 2);
+  EXPECT_EQ(b["options"]["width"], 16);
 }
 
 TEST(RenderCommand, PlanCountsTheFramesOfAnArrayTask) {

@@ -1,5 +1,5 @@
-// What the render job adds to each frame: writing the EXR and PNG, with and without reading
-// them back before the rename (WriteFrameFiles), at the preview and film sizes.
+// What the render job adds to each frame: writing the EXR and PNG (WriteFrameFiles) and the
+// renderer's writers alone, at the preview and film sizes.
 #include <benchmark/benchmark.h>
 
 #include <filesystem>
@@ -39,7 +39,7 @@ void BM_WriteFrameFiles(benchmark::State& state) {
 }
 BENCHMARK(BM_WriteFrameFiles)->Arg(640)->Arg(1920)->Unit(benchmark::kMillisecond);
 
-// The same two files written by the renderer's own writers, without the read-back.
+// The same two files written by the renderer's own writers.
 void BM_WriteExrAndPngOnly(benchmark::State& state) {
   const int w = static_cast<int>(state.range(0)), h = w * 9 / 16;
   const rt::Film film = PatternFilm(w, h);

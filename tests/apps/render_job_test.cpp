@@ -4,8 +4,12 @@
 #include <OpenImageIO/imageio.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <mutex>
+#include <string>
+#include <vector>
 
 #include "core/atomic_file.h"
 #include "core/error.h"
@@ -154,6 +158,98 @@ TEST(RenderJob, EveryExrCarriesItsFrameTimeAndSettingsButNotTheRenderTime) {
   EXPECT_DOUBLE_EQ(time->get<double>(), -0.5 + 3 / 30.0);
   EXPECT_EQ(spec.get_string_attribute("pianohands:resolution"), "32x18");
   EXPECT_EQ(spec.find_attribute("pianohands:renderTimeSeconds"), nullptr);
+}
+
+// The pipelined job: each frame's finish runs after its render, one finish at a time and in
+// frame order, and the files are those of the plain job.
+TEST(RenderJob, PipelinedFinishesRunInOrderOneAtATimeAndWriteTheSameFiles) {
+  const fs::path plain_dir = FreshDir("plain"), piped_dir = FreshDir("piped");
+  const OutputPattern plain((plain_dir / "b.%04d.exr").string());
+  const OutputPattern piped((piped_dir / "b.%04d.exr").string());
+  RunRenderJob(plain, Quiet(4), [](const FrameTask& t) { testing::RenderTinyFrame(t); });
+
+  std::mutex mutex;
+  std::vector<std::string> events;
+  int running = 0, most_running = 0;
+  auto log = [&](const std::string& e) {
+    std::lock_guard<std::mutex> lock(mutex);
+    events.push_back(e);
+  };
+  const RenderJobResult r = RunPipelinedRenderJob(piped, Quiet(4), [&](const FrameTask& t) {
+    log("render " + std::to_string(t.frame));
+    return FrameFinish([&, t] {
+      {
+        std::lock_guard<std::mutex> lock(mutex);
+        most_running = std::max(most_running, ++running);
+        events.push_back("finish " + std::to_string(t.frame));
+      }
+      testing::RenderTinyFrame(t);
+      std::lock_guard<std::mutex> lock(mutex);
+      --running;
+    });
+  });
+  EXPECT_EQ(r.rendered, 4);
+  EXPECT_EQ(most_running, 1);
+  // Frame n's finish comes after its render and before frame n + 1's finish; frame n + 2 is not
+  // rendered before frame n's finish has started.
+  auto at = [&](const std::string& e) {
+    return std::find(events.begin(), events.end(), e) - events.begin();
+  };
+  ASSERT_EQ(events.size(), 8u);
+  for (int n = 1; n <= 4; ++n) {
+    SCOPED_TRACE(n);
+    EXPECT_LT(at("render " + std::to_string(n)), at("finish " + std::to_string(n)));
+    if (n < 4) {
+      EXPECT_LT(at("finish " + std::to_string(n)), at("finish " + std::to_string(n + 1)));
+    }
+    if (n < 3) {
+      EXPECT_LT(at("finish " + std::to_string(n)), at("render " + std::to_string(n + 2)));
+    }
+  }
+  EXPECT_EQ(Names(piped_dir), Names(plain_dir));
+  for (int n = 1; n <= 4; ++n) {
+    EXPECT_EQ(ph::testing::ReadFile(piped.ExrPath(n)), ph::testing::ReadFile(plain.ExrPath(n)));
+    EXPECT_EQ(ph::testing::ReadFile(piped.PngPath(n)), ph::testing::ReadFile(plain.PngPath(n)));
+  }
+}
+
+TEST(RenderJob, APipelinedFinishThatFailsStopsTheRunAndNamesItsFrame) {
+  const fs::path dir = FreshDir("piped_fail");
+  const OutputPattern out((dir / "f.%04d.exr").string());
+  std::vector<int> drawn;
+  RenderJobOptions o = Quiet(5);
+  o.timing.fps = 10;
+  try {
+    RunPipelinedRenderJob(out, o, [&](const FrameTask& t) {
+      drawn.push_back(t.frame);
+      return FrameFinish([t] {
+        if (t.frame == 2) throw Error("No space left on device");
+        testing::RenderTinyFrame(t);
+      });
+    });
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("frame 2 (t = -0.400 s): No space left"),
+              std::string::npos)
+        << e.what();
+  }
+  // Frame 3 rendered while frame 2 finished; its finish never started.
+  EXPECT_EQ(drawn, (std::vector<int>{1, 2, 3}));
+  EXPECT_EQ(Names(dir), (std::vector<std::string>{"f.0001.exr", "f.0001.png"}));
+
+  // When a render fails while the frame before fails to finish, the earlier frame is named.
+  try {
+    RunPipelinedRenderJob(out, o, [&](const FrameTask& t) -> FrameFinish {
+      if (t.frame == 3) throw Error("render failed");
+      return [t] {
+        if (t.frame == 2) throw Error("write failed");
+      };
+    });
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("frame 2 (t = -0.400 s): write failed"), std::string::npos)
+        << e.what();
+  }
 }
 
 }  // namespace

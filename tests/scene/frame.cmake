@@ -10,3 +10,5 @@ if(PH_BENCHMARKS)
   ph_target_defaults(scene_frame_benchmark)
 endif()
 ph_add_test(scene_golden_test golden_frame_test.cpp LIBS ph_scene ph_test_golden LABELS slow)
+# Motion blur of the per-frame scene (shutter steps, a blurred crop of the fastest finger).
+ph_add_test(scene_frame_blur_test frame_blur_test.cpp LIBS ph_scene LABELS slow)

@@ -1,5 +1,6 @@
 // Per-frame cost of the scene: skinning both arms and refitting their BVHs (issue 5's target is
-// under 5 ms a frame at the default mesh density), and the whole Build(t) with the keys.
+// under 5 ms a frame at the default mesh density), and the whole Build(t) with the keys, without
+// and with motion blur.
 #include <benchmark/benchmark.h>
 
 #include <memory>
@@ -55,6 +56,24 @@ void BM_BuildFrame(benchmark::State& state) {
                           f.builder->meshes(solver::Side::kRight).skin.positions.size());
 }
 BENCHMARK(BM_BuildFrame)->Unit(benchmark::kMillisecond);
+
+// Build(t, shutter): the same over a 180° shutter centred on each frame, posed at N steps (1 is
+// Build(t)); the skinning is N times, the refit of the arms and keys that move multi-step.
+void BM_BuildFrameBlurred(benchmark::State& state) {
+  Fixture& f = Shared();
+  const solver::Motion& motion = f.built->motion;
+  raytrace::ShutterOptions shutter;
+  shutter.enabled = true;
+  const int steps = static_cast<int>(state.range(0));
+  double t = motion.start_s();
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(
+        f.builder->Build(t, MakeFrameShutter(shutter, t, 30, steps)).TriangleCount());
+    t += 1.0 / 30;
+    if (t > motion.end_s()) t = motion.start_s();
+  }
+}
+BENCHMARK(BM_BuildFrameBlurred)->Arg(1)->Arg(2)->Arg(3)->Arg(5)->Unit(benchmark::kMillisecond);
 
 // The one-off cost of a builder: both arms' meshes, skin weights, the piano and the first BVH.
 void BM_Setup(benchmark::State& state) {
