@@ -46,17 +46,7 @@ using GramMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMax
 // D's diagonal and whether the step pulls toward q_b.
 JointVector MethodDiagonal(const ArmModel& model, IkMethod method, bool* prior) {
   *prior = method == IkMethod::kPrior || method == IkMethod::kWeightedPrior;
-  switch (method) {
-    case IkMethod::kSimple:
-      return JointVector::Ones();
-    case IkMethod::kWeighted:
-      return model.weight().cwiseInverse();
-    case IkMethod::kPrior:
-      return model.sigma_squared();
-    case IkMethod::kWeightedPrior:
-      return model.sigma_squared().cwiseQuotient(model.weight());
-  }
-  return JointVector::Ones();
+  return IkMethodMetric(model, method);
 }
 
 // e = targets − points (zero x, z for height-only points), and the largest point distance.
@@ -251,6 +241,20 @@ void KeepHeightRows(int count, IkWorkspace* ws) {
 }
 
 }  // namespace
+
+JointVector IkMethodMetric(const ArmModel& model, IkMethod method) {
+  switch (method) {
+    case IkMethod::kSimple:
+      return JointVector::Ones();
+    case IkMethod::kWeighted:
+      return model.weight().cwiseInverse();
+    case IkMethod::kPrior:
+      return model.sigma_squared();
+    case IkMethod::kWeightedPrior:
+      return model.sigma_squared().cwiseQuotient(model.weight());
+  }
+  return JointVector::Ones();
+}
 
 std::string ToString(IkMethod method) {
   switch (method) {

@@ -24,6 +24,10 @@ enum class IkMethod {
 std::string ToString(IkMethod method);
 IkMethod ParseIkMethod(const std::string& name);
 
+// The diagonal of the method's metric D (rad², per joint): the steps of the method are the
+// least change of q measured by D⁻¹ (I for A, W⁻¹ for B, Σ² for C, Σ²W⁻¹ for D).
+JointVector IkMethodMetric(const ArmModel& model, IkMethod method);
+
 struct IkOptions {
   IkMethod method = IkMethod::kPrior;
   double tolerance_m = 0.05e-3;  // largest fingertip distance counted as reached

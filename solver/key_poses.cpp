@@ -57,22 +57,6 @@ void MarkPlayed(const KeyFrame& frame, Dropped dropped, PlayedKeys* played) {
   }
 }
 
-// The IK method's metric D (ik.cpp): the least change the clearance step makes is measured
-// like the method's own steps.
-JointVector MethodMetric(const ArmModel& model, IkMethod method) {
-  switch (method) {
-    case IkMethod::kSimple:
-      return JointVector::Ones();
-    case IkMethod::kWeighted:
-      return model.weight().cwiseInverse();
-    case IkMethod::kPrior:
-      return model.sigma_squared();
-    case IkMethod::kWeightedPrior:
-      return model.sigma_squared().cwiseQuotient(model.weight());
-  }
-  return JointVector::Ones();
-}
-
 class PoseSolver {
  public:
   PoseSolver(const ArmModel& model, const Keyboard& keyboard, const KeyPoseOptions& options,
@@ -82,7 +66,7 @@ class PoseSolver {
         options_(options),
         warnings_(warnings),
         clearance_(model, keyboard, options.clearance),
-        metric_(MethodMetric(model, options.ik.method)) {}
+        metric_(IkMethodMetric(model, options.ik.method)) {}
 
   // The frame's pose; an unreachable one is retried without its released fingers' targets, then
   // without its held keys, then without its waiting (pre-keying) fingers too.
