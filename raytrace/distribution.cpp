@@ -37,21 +37,11 @@ Distribution1D::Distribution1D(std::vector<float> f) : f_(std::move(f)) {
       ++bin;
     guide_[k] = bin;
   }
-}
-
-float Distribution1D::Sample(float u, float* pdf, int* bin) const {
-  const int n = size();
-  // The last bin i with cdf[i] <= u: from the guide entry, step forward past bins ending
-  // at or before u. One entry back, in case u * n rounded up to the next cutpoint.
-  int i = guide_[std::clamp(static_cast<int>(u * n) - 1, 0, n - 1)];
-  while (i < n - 1 && cdf_[i + 1] <= u)
-    ++i;
-  if (bin) *bin = i;
-  const float width = cdf_[i + 1] - cdf_[i];
-  float du = u - cdf_[i];
-  if (width > 0) du /= width;
-  if (pdf) *pdf = integral_ > 0 ? f_[i] / integral_ : 1.0f;
-  return std::min((i + du) / n, 0x1.fffffep-1f);
+  pdf_.resize(n);
+  for (int i = 0; i < n; ++i)
+    pdf_[i] = integral_ > 0 ? f_[i] / integral_ : 1.0f;
+  pow2_ = (n & (n - 1)) == 0;
+  inv_n_ = 1.0f / static_cast<float>(n);
 }
 
 int Distribution1D::SampleDiscrete(float u, float* pmf) const {
@@ -62,8 +52,7 @@ int Distribution1D::SampleDiscrete(float u, float* pmf) const {
 }
 
 float Distribution1D::Pdf(float x) const {
-  const int i = std::clamp(static_cast<int>(x * size()), 0, size() - 1);
-  return integral_ > 0 ? f_[i] / integral_ : 1.0f;
+  return pdf_[std::clamp(static_cast<int>(x * size()), 0, size() - 1)];
 }
 
 namespace {

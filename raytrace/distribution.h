@@ -1,6 +1,7 @@
 // Piecewise-constant 1-D and 2-D distributions for importance sampling tabulated functions.
 #pragma once
 
+#include <algorithm>
 #include <vector>
 
 #include "raytrace/vec.h"
@@ -13,7 +14,24 @@ class Distribution1D {
   explicit Distribution1D(std::vector<float> f);
 
   // Maps u in [0, 1) to x in [0, 1); *pdf is the density at x, *bin the bin of x.
-  float Sample(float u, float* pdf, int* bin = nullptr) const;
+  // Inline: environment and mesh-light sampling call it up to three times a path vertex.
+  float Sample(float u, float* pdf, int* bin = nullptr) const {
+    const int n = size();
+    // The last bin i with cdf[i] <= u: from the guide entry, step forward past bins ending
+    // at or before u. One entry back, in case u * n rounded up to the next cutpoint.
+    int i = guide_[std::clamp(static_cast<int>(u * n) - 1, 0, n - 1)];
+    while (i < n - 1 && cdf_[i + 1] <= u)
+      ++i;
+    if (bin) *bin = i;
+    const float width = cdf_[i + 1] - cdf_[i];
+    float du = u - cdf_[i];
+    if (width > 0) du /= width;
+    if (pdf) *pdf = pdf_[i];
+    // Multiplying by 1/n is exact when n is a power of two, and saves a division.
+    const float x =
+        pow2_ ? (static_cast<float>(i) + du) * inv_n_ : (static_cast<float>(i) + du) / n;
+    return std::min(x, 0x1.fffffep-1f);
+  }
   // Picks a bin with probability f_i / Σ f; *pmf is that probability.
   int SampleDiscrete(float u, float* pmf) const;
   float Pdf(float x) const;
@@ -22,6 +40,10 @@ class Distribution1D {
 
  private:
   std::vector<float> f_, cdf_;
+  // f_i / ∫f (1 when f is all zero): the density in bin i, divided once here, not per sample.
+  std::vector<float> pdf_;
+  float inv_n_ = 1;
+  bool pow2_ = false;  // n is a power of two, so x / n == x * inv_n_ exactly
   // guide_[k]: the first bin whose CDF interval reaches past k / n, so a lookup starts at
   // the right bin or a few before it (the cutpoint method of Chen & Asau 1974).
   std::vector<int> guide_;

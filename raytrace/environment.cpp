@@ -2,7 +2,7 @@
 // table of radiance × sin θ over the sphere.
 #include <OpenImageIO/imageio.h>
 
-#include <functional>
+#include <memory>
 
 #include "core/error.h"
 #include "raytrace/bsdf.h"
@@ -41,20 +41,24 @@ class UniformEnvironment final : public Light {
   Color l_;
 };
 
-// Any environment given by a radiance function, sampled through a tabulated distribution.
-// The table holds the maximum over each cell's corners and centre, so the pdf is positive
-// wherever the radiance is.
+// Any environment given by a radiance function F (a type, so that calls inline rather than go
+// through std::function), sampled through a tabulated distribution. The table holds the
+// maximum over each cell's corners and centre, so the pdf is positive wherever the radiance is.
+template <class F>
 class TabulatedEnvironment final : public Light {
  public:
-  TabulatedEnvironment(std::function<Color(const Vec3&)> radiance, int nx, int ny)
+  TabulatedEnvironment(F radiance, int nx, int ny)
       : radiance_(std::move(radiance)), distrib_(Table(radiance_, nx, ny), nx, ny) {}
 
   std::optional<LightSample> Sample(const Vec3&, Vec2 u) const override {
     float map_pdf;
     const Vec2 uv = distrib_.Sample(u, &map_pdf);
-    const float sin_theta = std::sin(uv.y * kPi);
+    // EquirectToDirection with sin θ computed once: the same numbers.
+    const float theta = uv.y * kPi;
+    const float sin_theta = std::sin(theta);
     if (map_pdf == 0 || sin_theta == 0) return std::nullopt;
-    const Vec3 wi = EquirectToDirection(uv);
+    const float phi = (uv.x - 0.5f) * 2 * kPi;
+    const Vec3 wi(sin_theta * std::sin(phi), std::cos(theta), -sin_theta * std::cos(phi));
     return LightSample{radiance_(wi), wi, 1e30f, map_pdf / (2 * kPi * kPi * sin_theta), false};
   }
   float Pdf(const Vec3&, const Vec3& wi, const LightHit&) const override {
@@ -67,7 +71,7 @@ class TabulatedEnvironment final : public Light {
   bool IsInfinite() const override { return true; }
 
  private:
-  static std::vector<float> Table(const std::function<Color(const Vec3&)>& f, int nx, int ny) {
+  static std::vector<float> Table(const F& f, int nx, int ny) {
     std::vector<float> t(static_cast<size_t>(nx) * ny);
     for (int y = 0; y < ny; ++y) {
       const float sin_theta = std::sin((y + 0.5f) / ny * kPi);
@@ -85,7 +89,7 @@ class TabulatedEnvironment final : public Light {
     }
     return t;
   }
-  std::function<Color(const Vec3&)> radiance_;
+  F radiance_;
   Distribution2D distrib_;
 };
 
@@ -128,7 +132,7 @@ std::unique_ptr<Light> MakeGradientEnvironment(const Color& zenith, const Color&
     if (d.y < 0) return Lerp(std::min(1.0f, -d.y * 4), horizon, ground);
     return Lerp(std::sqrt(d.y), horizon, zenith);
   };
-  return std::make_unique<TabulatedEnvironment>(f, 64, 32);
+  return std::make_unique<TabulatedEnvironment<decltype(f)>>(f, 64, 32);
 }
 
 std::unique_ptr<Light> MakeEnvironmentMap(int width, int height, std::vector<Color> rgb,
@@ -144,8 +148,8 @@ std::unique_ptr<Light> MakeEnvironmentMap(int width, int height, std::vector<Col
   auto data = std::make_shared<MapData>(MapData{width, height, std::move(rgb), scale});
   // Sample at the map's resolution, capped so the tables stay small.
   const int nx = std::min(width, 1024), ny = std::min(height, 512);
-  return std::make_unique<TabulatedEnvironment>([data](const Vec3& d) { return data->Lookup(d); },
-                                                nx, ny);
+  auto f = [data](const Vec3& d) { return data->Lookup(d); };
+  return std::make_unique<TabulatedEnvironment<decltype(f)>>(f, nx, ny);
 }
 
 std::unique_ptr<Light> LoadEnvironmentMap(const std::string& path, float scale) {

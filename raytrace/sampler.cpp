@@ -4,7 +4,18 @@
 namespace ph::raytrace::sampler_internal {
 namespace {
 
-constexpr ByteTables MakeSobol1Tables() {
+// Bit i of x moved to bit 31 - i.
+constexpr uint32_t ReverseBitsSlow(uint32_t x) {
+  uint32_t r = 0;
+  for (int i = 0; i < 32; ++i) {
+    if (x & (1u << i)) r |= 1u << (31 - i);
+  }
+  return r;
+}
+
+// The tables hold the columns' XORs bit-reversed: reversal is linear over XOR, so the XOR of
+// reversed entries is the reversed Sobol point, and the sampler saves one reversal a 2-D draw.
+constexpr ByteTables MakeSobol1ReversedTables() {
   std::array<uint32_t, 32> column{};
   uint32_t v = 0x80000000u;
   for (int bit = 0; bit < 32; ++bit) {
@@ -18,7 +29,7 @@ constexpr ByteTables MakeSobol1Tables() {
       for (int i = 0; i < 8; ++i) {
         if (b & (1u << i)) x ^= column[8 * byte + i];
       }
-      t[byte][b] = x;
+      t[byte][b] = ReverseBitsSlow(x);
     }
   }
   return t;
@@ -26,6 +37,6 @@ constexpr ByteTables MakeSobol1Tables() {
 
 }  // namespace
 
-constexpr ByteTables kSobol1 = MakeSobol1Tables();
+constexpr ByteTables kSobol1Reversed = MakeSobol1ReversedTables();
 
 }  // namespace ph::raytrace::sampler_internal

@@ -24,11 +24,11 @@ inline uint32_t HashCombine(uint32_t seed, uint32_t v) {
 
 namespace sampler_internal {
 
-// Sobol dimension 1 (polynomial x + 1) as four byte tables: the XOR of the generator
-// matrix's columns for each byte of the index, so a point costs four lookups, not 32 steps.
-// Defined in sampler.cpp, built at compile time.
+// Sobol dimension 1 (polynomial x + 1) with its bits reversed, as four byte tables: the XOR
+// of the generator matrix's columns for each byte of the index, so a point costs four
+// lookups, not 32 steps. Defined in sampler.cpp, built at compile time.
 using ByteTables = std::array<std::array<uint32_t, 256>, 4>;
-extern const ByteTables kSobol1;
+extern const ByteTables kSobol1Reversed;
 
 inline uint32_t ReverseBits(uint32_t x) {
   // Reverse the bits within each byte, then the bytes with one bswap.
@@ -53,9 +53,10 @@ inline uint32_t NestedUniformScramble(uint32_t x, uint32_t seed) {
   return ReverseBits(LaineKarras(ReverseBits(x), seed));
 }
 
-inline uint32_t Sobol1(uint32_t index) {
-  return kSobol1[0][index & 0xFF] ^ kSobol1[1][(index >> 8) & 0xFF] ^
-         kSobol1[2][(index >> 16) & 0xFF] ^ kSobol1[3][index >> 24];
+// ReverseBits(Sobol1(index)), the form the Owen scramble takes it in.
+inline uint32_t ReversedSobol1(uint32_t index) {
+  return kSobol1Reversed[0][index & 0xFF] ^ kSobol1Reversed[1][(index >> 8) & 0xFF] ^
+         kSobol1Reversed[2][(index >> 16) & 0xFF] ^ kSobol1Reversed[3][index >> 24];
 }
 
 inline float ToUnit(uint32_t x) {
@@ -131,7 +132,8 @@ class Sampler {
     const DimensionSeeds& s = seeds_[d];
     const uint32_t shuffled = Shuffled(s.shuffle);
     const float x = ToUnit(ReverseBits(LaineKarras(shuffled, s.x_2d)));
-    const float y = ToUnit(NestedUniformScramble(Sobol1(shuffled), s.y_2d));
+    // NestedUniformScramble(Sobol1(shuffled), s.y_2d), with the inner reversal in the table.
+    const float y = ToUnit(ReverseBits(LaineKarras(ReversedSobol1(shuffled), s.y_2d)));
     return {x, y};
   }
 

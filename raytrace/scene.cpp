@@ -194,6 +194,20 @@ void Scene::BuildMeshLights() {
 }
 
 void Scene::BuildHitTargets() {
+  for (MeshEntry& e : meshes_) {
+    const TriangleMesh& m = e.mesh;
+    if (m.deformable || !e.triangles.empty()) continue;
+    e.triangles.resize(m.indices.size() / 3);
+    for (size_t t = 0; t < e.triangles.size(); ++t) {
+      HitTriangle& h = e.triangles[t];
+      for (int k = 0; k < 3; ++k) {
+        const uint32_t i = m.indices[3 * t + k];
+        h.p[k] = m.positions[i];
+        h.n[k] = m.normals.empty() ? Vec3(0) : m.normals[i];
+        h.uv[k] = m.uvs.empty() ? Vec2{} : m.uvs[i];
+      }
+    }
+  }
   hit_targets_.clear();
   hit_targets_.reserve(top_geometries_.size());
   for (const TopGeometry& top : top_geometries_) {
@@ -202,8 +216,10 @@ void Scene::BuildHitTargets() {
     const TriangleMesh& m = meshes_[mesh_id].mesh;
     hit_targets_.push_back(
         HitTarget{m.positions.data(), m.normals.empty() ? nullptr : m.normals.data(),
-                  m.uvs.empty() ? nullptr : m.uvs.data(), m.indices.data(), inst ? top.index : -1,
-                  inst ? inst->material : m.material, inst ? -1 : mesh_light_[mesh_id]});
+                  m.uvs.empty() ? nullptr : m.uvs.data(), m.indices.data(),
+                  meshes_[mesh_id].triangles.empty() ? nullptr : meshes_[mesh_id].triangles.data(),
+                  inst ? top.index : -1, inst ? inst->material : m.material,
+                  inst ? -1 : mesh_light_[mesh_id]});
     if (!meshes_[mesh_id].steps.empty()) hit_targets_.back().motion = &meshes_[mesh_id];
   }
 }
@@ -232,8 +248,6 @@ std::optional<SurfaceHit> Scene::Intersect(const Ray& ray) const {
   const bool through_instance = raw.instance != RawHit::kNoInstance;
   const HitTarget& m = hit_targets_[through_instance ? raw.instance : raw.geometry];
   const InstanceEntry* inst = m.instance >= 0 ? &instances_[m.instance] : nullptr;
-  const uint32_t* tri = m.indices + 3 * static_cast<size_t>(raw.primitive);
-  const uint32_t i0 = tri[0], i1 = tri[1], i2 = tri[2];
   const float b1 = raw.u, b2 = raw.v, b0 = 1 - b1 - b2;
 
   SurfaceHit h;
@@ -244,27 +258,49 @@ std::optional<SurfaceHit> Scene::Intersect(const Ray& ray) const {
   h.time = ray.time;
   // Position from barycentrics in the mesh frame: more precise than o + t d.
   Vec3 p, ng, ns;
-  if (!m.motion) {
-    p = b0 * m.positions[i0] + b1 * m.positions[i1] + b2 * m.positions[i2];
-    ng = Cross(m.positions[i1] - m.positions[i0], m.positions[i2] - m.positions[i0]);
-    ns = ng;
-    if (m.normals) ns = b0 * m.normals[i0] + b1 * m.normals[i1] + b2 * m.normals[i2];
+  if (m.triangles) {
+    // The same arithmetic as below on the same numbers, read from the triangle's record.
+    const HitTriangle& tri = m.triangles[raw.primitive];
+    p = b0 * tri.p[0] + b1 * tri.p[1] + b2 * tri.p[2];
+    ng = Cross(tri.p[1] - tri.p[0], tri.p[2] - tri.p[0]);
+    ns = m.normals ? b0 * tri.n[0] + b1 * tri.n[1] + b2 * tri.n[2] : ng;
+    if (m.uvs) {
+      h.uv = {b0 * tri.uv[0].x + b1 * tri.uv[1].x + b2 * tri.uv[2].x,
+              b0 * tri.uv[0].y + b1 * tri.uv[1].y + b2 * tri.uv[2].y};
+    } else {
+      h.uv = {b1, b2};
+    }
   } else {
-    // The triangle as it is at the ray's time, interpolated as Embree does.
-    const StepLerp s = StepAt(ray.time, m.motion->steps.size());
-    auto at = [&](const std::vector<std::vector<Vec3>>& v, uint32_t i) {
-      return (1 - s.f) * v[s.k][i] + s.f * v[s.k + 1][i];
-    };
-    const Vec3 v0 = at(m.motion->steps, i0), v1 = at(m.motion->steps, i1),
-               v2 = at(m.motion->steps, i2);
-    p = b0 * v0 + b1 * v1 + b2 * v2;
-    ng = Cross(v1 - v0, v2 - v0);
-    ns = ng;
-    if (!m.motion->normal_steps.empty()) {
-      const auto& n = m.motion->normal_steps;
-      ns = b0 * at(n, i0) + b1 * at(n, i1) + b2 * at(n, i2);
-    } else if (m.normals) {
-      ns = b0 * m.normals[i0] + b1 * m.normals[i1] + b2 * m.normals[i2];
+    const uint32_t* tri = m.indices + 3 * static_cast<size_t>(raw.primitive);
+    const uint32_t i0 = tri[0], i1 = tri[1], i2 = tri[2];
+    if (!m.motion) {
+      p = b0 * m.positions[i0] + b1 * m.positions[i1] + b2 * m.positions[i2];
+      ng = Cross(m.positions[i1] - m.positions[i0], m.positions[i2] - m.positions[i0]);
+      ns = ng;
+      if (m.normals) ns = b0 * m.normals[i0] + b1 * m.normals[i1] + b2 * m.normals[i2];
+    } else {
+      // The triangle as it is at the ray's time, interpolated as Embree does.
+      const StepLerp s = StepAt(ray.time, m.motion->steps.size());
+      auto at = [&](const std::vector<std::vector<Vec3>>& v, uint32_t i) {
+        return (1 - s.f) * v[s.k][i] + s.f * v[s.k + 1][i];
+      };
+      const Vec3 v0 = at(m.motion->steps, i0), v1 = at(m.motion->steps, i1),
+                 v2 = at(m.motion->steps, i2);
+      p = b0 * v0 + b1 * v1 + b2 * v2;
+      ng = Cross(v1 - v0, v2 - v0);
+      ns = ng;
+      if (!m.motion->normal_steps.empty()) {
+        const auto& n = m.motion->normal_steps;
+        ns = b0 * at(n, i0) + b1 * at(n, i1) + b2 * at(n, i2);
+      } else if (m.normals) {
+        ns = b0 * m.normals[i0] + b1 * m.normals[i1] + b2 * m.normals[i2];
+      }
+    }
+    if (m.uvs) {
+      h.uv = {b0 * m.uvs[i0].x + b1 * m.uvs[i1].x + b2 * m.uvs[i2].x,
+              b0 * m.uvs[i0].y + b1 * m.uvs[i1].y + b2 * m.uvs[i2].y};
+    } else {
+      h.uv = {b1, b2};
     }
   }
   if (inst && !inst->X_WM_steps.empty()) {
@@ -291,12 +327,6 @@ std::optional<SurfaceHit> Scene::Intersect(const Ray& ray) const {
   h.ns = LengthSquared(ns) > 0 ? Normalize(ns) : h.ng;
   // The vertex normals say where the outside is; the geometric normal follows them.
   if (Dot(h.ng, h.ns) < 0) h.ng = -h.ng;
-  if (m.uvs) {
-    h.uv = {b0 * m.uvs[i0].x + b1 * m.uvs[i1].x + b2 * m.uvs[i2].x,
-            b0 * m.uvs[i0].y + b1 * m.uvs[i1].y + b2 * m.uvs[i2].y};
-  } else {
-    h.uv = {b1, b2};
-  }
   return h;
 }
 

@@ -106,8 +106,20 @@ class Scene {
   const EmbreeScene& bvh() const { return *top_; }
 
  private:
+  // A static triangle's vertex data in one place, so that a hit reads one or two cache lines
+  // instead of the index line and one line per vertex for each of positions, normals and uvs
+  // (those misses were a third of Intersect's time), at 96 bytes a triangle on top of the
+  // mesh. Positions, normals (zero when the mesh has none) and uvs (zero when none), in the
+  // mesh frame.
+  struct HitTriangle {
+    Vec3 p[3];
+    Vec3 n[3];
+    Vec2 uv[3];
+  };
   struct MeshEntry {
     TriangleMesh mesh;
+    // Built at the first Commit for meshes that are not deformable (they never change).
+    std::vector<HitTriangle> triangles;
     bool prototype = false;
     std::unique_ptr<EmbreeScene> own;  // prototypes' BVH
     uint32_t geometry = 0;             // id within the scene holding it
@@ -132,7 +144,8 @@ class Scene {
     const Vec3* normals;  // null when the mesh has none
     const Vec2* uvs;      // null when the mesh has none
     const uint32_t* indices;
-    int instance;  // index into instances_, -1 for meshes placed directly in W
+    const HitTriangle* triangles;  // the static mesh's records, or null (deformable meshes)
+    int instance;                  // index into instances_, -1 for meshes placed directly in W
     int material;
     int light;
     const MeshEntry* motion = nullptr;  // set when the mesh has time steps

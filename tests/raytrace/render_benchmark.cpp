@@ -3,6 +3,7 @@
 #include <benchmark/benchmark.h>
 
 #include <chrono>
+#include <cmath>
 #include <ctime>
 #include <random>
 #include <thread>
@@ -82,14 +83,22 @@ void RendererVsRaw(benchmark::State& state, const char* isa) {
   const Camera camera(testing::CornellCamera(), o.width, o.height);
   RenderStats stats;
   double cpu = 0;
+  // The raw rate is taken before and after the render and averaged, so that a change in the
+  // machine's load during the render moves both sides alike; raw_spread shows how much it
+  // moved (runs with a spread of more than a few percent are not worth quoting).
+  double raw_cpu_before = 0;
+  const double raw_before = RawRate(scene, threads, &raw_cpu_before);
   for (auto _ : state) {
     const double cpu0 = CpuSeconds();
     benchmark::DoNotOptimize(Render(scene, camera, o, &stats));
     cpu = CpuSeconds() - cpu0;
   }
   const double renderer = stats.TotalRays() / stats.seconds;
-  double raw_cpu = 0;
-  const double raw = RawRate(scene, threads, &raw_cpu);
+  double raw_cpu_after = 0;
+  const double raw_after = RawRate(scene, threads, &raw_cpu_after);
+  const double raw = 0.5 * (raw_before + raw_after);
+  const double raw_cpu = 0.5 * (raw_cpu_before + raw_cpu_after);
+  state.counters["raw_spread"] = std::abs(raw_cpu_after - raw_cpu_before) / raw_cpu;
   state.counters["renderer_Mrays_cpu_s"] = stats.TotalRays() / cpu * 1e-6;
   state.counters["raw_Mrays_cpu_s"] = raw_cpu * 1e-6;
   state.counters["cpu_ratio"] = stats.TotalRays() / cpu / raw_cpu;

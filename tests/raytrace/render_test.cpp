@@ -331,6 +331,51 @@ TEST(Render, AovsDescribeTheFirstHit) {
   EXPECT_EQ(film.material_id[5], m);
 }
 
+// Static meshes answer hits from per-triangle records, deformable ones through the index
+// buffer: the same mesh both ways gives the same surface data, with and without normals and
+// uvs, and a point on the sphere.
+TEST(Render, StaticAndDeformableMeshesGiveTheSameHits) {
+  for (const bool attributes : {true, false}) {
+    Scene fixed, moving;
+    TriangleMesh sphere = MakeSphere({0.1f, -0.2f, 0.3f}, 1, 24, 12, 0);
+    if (!attributes) {
+      sphere.normals.clear();
+      sphere.uvs.clear();
+    }
+    MaterialParams grey;
+    grey.name = "grey";
+    for (Scene* s : {&fixed, &moving}) {
+      s->AddMaterial(Material(grey));
+      TriangleMesh m = sphere;
+      m.deformable = s == &moving;
+      s->AddMesh(std::move(m));
+      s->Commit();
+    }
+    int hits = 0;
+    for (int i = 0; i < 64; ++i) {
+      // Rays from a ring 3 m out toward points scattered around the centre.
+      const float a = 0.7f * i, b = 0.37f * i;
+      const Vec3 o(3 * std::cos(a), 0.5f * std::sin(b), 3 * std::sin(a));
+      const Vec3 target(0.1f + 0.6f * std::sin(b), -0.2f + 0.6f * std::cos(a), 0.3f);
+      const Ray ray{o, Normalize(target - o)};
+      const auto h1 = fixed.Intersect(ray), h2 = moving.Intersect(ray);
+      ASSERT_EQ(h1.has_value(), h2.has_value());
+      if (!h1) continue;
+      ++hits;
+      EXPECT_NEAR(Length(h1->p - Vec3(0.1f, -0.2f, 0.3f)), 1, 0.02);
+      EXPECT_NEAR(Length(h1->p - h2->p), 0, 1e-5);
+      EXPECT_NEAR(Dot(h1->ng, h2->ng), 1, 1e-5);
+      EXPECT_NEAR(Dot(h1->ns, h2->ns), 1, 1e-5);
+      EXPECT_NEAR(h1->uv.x, h2->uv.x, 1e-5);
+      EXPECT_NEAR(h1->uv.y, h2->uv.y, 1e-5);
+      EXPECT_NEAR(h1->t, h2->t, 1e-5);
+      // The outward normal faces the ray's origin.
+      EXPECT_LT(Dot(h1->ng, ray.d), 0);
+    }
+    EXPECT_GT(hits, 48);
+  }
+}
+
 TEST(Render, BadOptionsAreErrors) {
   Scene scene;
   scene.Commit();
