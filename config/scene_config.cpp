@@ -29,10 +29,9 @@ constexpr std::pair<const char*, MaterialKind> kMaterialKinds[] = {
     {"dielectric", MaterialKind::kDielectric}, {"thin-dielectric", MaterialKind::kThinDielectric},
     {"coated", MaterialKind::kCoated},         {"skin", MaterialKind::kSkin}};
 constexpr std::pair<const char*, TextureSpec::Kind> kTextureKinds[] = {
-    {"none", TextureSpec::Kind::kNone},
-    {"noise", TextureSpec::Kind::kNoise},
-    {"wood", TextureSpec::Kind::kWood},
-    {"image", TextureSpec::Kind::kImage}};
+    {"none", TextureSpec::Kind::kNone}, {"noise", TextureSpec::Kind::kNoise},
+    {"wood", TextureSpec::Kind::kWood}, {"image", TextureSpec::Kind::kImage},
+    {"skin", TextureSpec::Kind::kSkin}, {"nail", TextureSpec::Kind::kNail}};
 
 SourceLocation Where(const toml::source_region& region, const std::string& file) {
   return {file, static_cast<int>(region.begin.line), static_cast<int>(region.begin.column)};
@@ -247,6 +246,23 @@ void VisitTexture(Io& io, T& t) {
     case TextureSpec::Kind::kImage:
       io.Path("path", &t.path);
       break;
+    case TextureSpec::Kind::kSkin:
+      io.Triple("flushed", &t.a, 0, 1);
+      io.Triple("palm_color", &t.b, 0, 1);
+      io.Number("frequency_per_m", &t.frequency_per_m, 1e-3, 1e6);
+      io.Integer("octaves", &t.octaves, 1, 12);
+      io.Number("knuckle_radius_m", &t.knuckle_radius_m, kLength, 0.1);
+      io.Number("fingertip_radius_m", &t.fingertip_radius_m, kLength, 0.1);
+      io.Number("mottle", &t.mottle, 0, 1);
+      io.Number("palm", &t.palm, 0, 1);
+      io.Number("roughness_variation", &t.roughness_variation, 0, 1);
+      break;
+    case TextureSpec::Kind::kNail:
+      io.Triple("free_edge", &t.a, 0, 1);
+      io.Triple("lunula", &t.b, 0, 1);
+      io.Number("lunula_end", &t.lunula_end, 0, 1);
+      io.Number("free_edge_start", &t.free_edge_start, 0, 1);
+      break;
   }
 }
 
@@ -288,11 +304,29 @@ void VisitPiano(Io& io, T& p) {
   io.Number("case_depth_m", &p.case_depth_m, kLength, 5);
   io.Number("case_height_m", &p.case_height_m, kLength, 1);
   io.Number("case_bevel_m", &p.case_bevel_m, 0, 0.05);
+  io.Number("case_bottom_m", &p.case_bottom_m, -2, 0);
+  io.Number("bentside_start_m", &p.bentside_start_m, kLength, 5);
+  io.Number("tail_width_m", &p.tail_width_m, kLength, 5);
+  io.Number("rim_thickness_m", &p.rim_thickness_m, kLength, 0.5);
+  io.Number("plate_depth_m", &p.plate_depth_m, kLength, 1);
+  io.Number("lid_angle_deg", &p.lid_angle_deg, 0, 60);
+  io.Number("lid_thickness_m", &p.lid_thickness_m, kLength, 0.2);
+  io.Number("lid_front_m", &p.lid_front_m, 0, 5);
+  io.Bool("music_desk", &p.music_desk);
+  io.Number("desk_width_m", &p.desk_width_m, kLength, 2);
+  io.Number("desk_height_m", &p.desk_height_m, kLength, 1);
+  io.Number("desk_thickness_m", &p.desk_thickness_m, kLength, 0.1);
+  io.Number("desk_tilt_deg", &p.desk_tilt_deg, -45, 60);
+  io.Number("desk_setback_m", &p.desk_setback_m, 0, 1);
+  io.Number("leg_length_m", &p.leg_length_m, 0, 2);
+  io.Number("leg_width_m", &p.leg_width_m, kLength, 0.5);
   io.Table("ivory", [&](auto& t) { VisitMaterial(t, p.ivory); });
   io.Table("ebony", [&](auto& t) { VisitMaterial(t, p.ebony); });
   io.Table("lacquer", [&](auto& t) { VisitMaterial(t, p.lacquer); });
   io.Table("felt", [&](auto& t) { VisitMaterial(t, p.felt); });
   io.Table("key_bed", [&](auto& t) { VisitMaterial(t, p.key_bed); });
+  io.Table("plate", [&](auto& t) { VisitMaterial(t, p.plate); });
+  io.Validate([&] { scene::ValidatePianoOptions(p); });
 }
 
 template <typename Io, typename T>

@@ -55,7 +55,12 @@ Material::Material(const MaterialParams& params) : params_(params) {
 }
 
 Lobe Material::MakeLobe(const TextureContext& ctx) const {
-  const TrowbridgeReitz distrib(alpha_, alpha_);
+  float alpha = alpha_;
+  if (params_.roughness_map) {
+    const float r = std::clamp(params_.roughness_map->Eval(ctx).x, 0.0f, 1.0f);
+    alpha = r * r;
+  }
+  const TrowbridgeReitz distrib(alpha, alpha);
   switch (params_.kind) {
     case MaterialKind::kDiffuse: {
       return DiffuseLobe{Base(ctx)};

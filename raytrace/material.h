@@ -51,6 +51,9 @@ struct MaterialParams {
   std::shared_ptr<const Texture> base;  // null means a constant `base_color`
   Color base_color{0.8f, 0.8f, 0.8f};
   float roughness = 0.5f;
+  // When set, the perceptual roughness at a hit is this texture's x (clamped to [0, 1]) instead
+  // of `roughness` (skin that is drier on the knuckles than on the pads).
+  std::shared_ptr<const Texture> roughness_map;
   float ior = 1.5f;
   Color conductor_eta{0.143f, 0.374f, 1.442f};  // gold (pbrt-v4's metal-Au-eta/k at R, G, B)
   Color conductor_k{3.983f, 2.385f, 1.603f};

@@ -3,6 +3,7 @@
 
 #include <OpenImageIO/imageio.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "core/error.h"
@@ -91,6 +92,57 @@ class WoodTexture final : public Texture {
   float spacing_;
 };
 
+float Smoothstep(float e0, float e1, float x) {
+  const float t = std::clamp((x - e0) / (e1 - e0), 0.0f, 1.0f);
+  return t * t * (3 - 2 * t);
+}
+
+class SkinTexture final : public Texture {
+ public:
+  SkinTexture(const Color& base, const Color& flushed, const Color& pale)
+      : base_(base), flushed_(flushed), pale_(pale) {}
+  Color Eval(const TextureContext& ctx) const override {
+    const float u = std::clamp(ctx.uv.x, 0.0f, 1.0f), v = std::clamp(ctx.uv.y, 0.0f, 1.0f);
+    return Lerp(v, Lerp(u, base_, flushed_), pale_);
+  }
+
+ private:
+  Color base_, flushed_, pale_;
+};
+
+class SkinRoughnessTexture final : public Texture {
+ public:
+  SkinRoughnessTexture(float roughness, float variation)
+      : roughness_(roughness), variation_(variation) {}
+  Color Eval(const TextureContext& ctx) const override {
+    const float u = std::clamp(ctx.uv.x, 0.0f, 1.0f);
+    return Color(std::clamp(roughness_ * (1 + variation_ * (2 * u - 1)), 0.0f, 1.0f));
+  }
+
+ private:
+  float roughness_, variation_;
+};
+
+class NailTexture final : public Texture {
+ public:
+  NailTexture(const Color& bed, const Color& free_edge, const Color& lunula, float lunula_end,
+              float free_edge_start)
+      : bed_(bed),
+        free_edge_(free_edge),
+        lunula_(lunula),
+        lunula_end_(lunula_end),
+        free_edge_start_(free_edge_start) {}
+  Color Eval(const TextureContext& ctx) const override {
+    const float t = ctx.uv.x;
+    const Color c = Lerp(Smoothstep(lunula_end_ - 0.05f, lunula_end_ + 0.05f, t), lunula_, bed_);
+    return Lerp(Smoothstep(free_edge_start_ - 0.05f, free_edge_start_ + 0.05f, t), c, free_edge_);
+  }
+
+ private:
+  Color bed_, free_edge_, lunula_;
+  float lunula_end_, free_edge_start_;
+};
+
 float SrgbToLinear(float v) {
   return v <= 0.04045f ? v / 12.92f : std::pow((v + 0.055f) / 1.055f, 2.4f);
 }
@@ -164,6 +216,27 @@ std::shared_ptr<const Texture> MakeWoodTexture(const Color& light, const Color& 
                                                const Vec3& center, float ring_spacing_m) {
   if (!(ring_spacing_m > 0)) throw Error("wood texture: the ring spacing must be positive");
   return std::make_shared<WoodTexture>(light, dark, center, ring_spacing_m);
+}
+
+std::shared_ptr<const Texture> MakeSkinTexture(const Color& base, const Color& flushed,
+                                               const Color& pale) {
+  return std::make_shared<SkinTexture>(base, flushed, pale);
+}
+
+std::shared_ptr<const Texture> MakeSkinRoughnessTexture(float roughness, float variation) {
+  if (!(roughness >= 0 && roughness <= 1 && variation >= 0 && variation <= 1)) {
+    throw Error("skin roughness texture: roughness and variation must lie in [0, 1]");
+  }
+  return std::make_shared<SkinRoughnessTexture>(roughness, variation);
+}
+
+std::shared_ptr<const Texture> MakeNailTexture(const Color& bed, const Color& free_edge,
+                                               const Color& lunula, float lunula_end,
+                                               float free_edge_start) {
+  if (!(lunula_end >= 0 && lunula_end < free_edge_start && free_edge_start <= 1)) {
+    throw Error("nail texture: needs 0 <= lunula_end < free_edge_start <= 1");
+  }
+  return std::make_shared<NailTexture>(bed, free_edge, lunula, lunula_end, free_edge_start);
 }
 
 }  // namespace ph::raytrace

@@ -39,6 +39,22 @@ std::shared_ptr<const Texture> MakeNoiseTexture(const Color& a, const Color& b,
 std::shared_ptr<const Texture> MakeWoodTexture(const Color& light, const Color& dark,
                                                const Vec3& center, float ring_spacing_m);
 
+// Skin whose variation was baked per vertex into the mesh's uv (scene/look.h's
+// SkinDetailCoordinates, evaluated on the rest mesh so that it moves with the skin): u in [0, 1]
+// blends `base` toward `flushed` (knuckles, fingertips, blotches), then v in [0, 1] blends the
+// result toward `pale` (the palm).
+std::shared_ptr<const Texture> MakeSkinTexture(const Color& base, const Color& flushed,
+                                               const Color& pale);
+// A scalar texture (in all three channels) from the same coordinates: the perceptual roughness
+// `roughness` scaled by 1 + variation · (2u − 1), clamped to [0, 1].
+std::shared_ptr<const Texture> MakeSkinRoughnessTexture(float roughness, float variation);
+// A fingernail whose uv.x runs from 0 at the cuticle to 1 at the free end (baked on the rest
+// mesh): `lunula` below lunula_end, `bed` in the middle, `free_edge` past free_edge_start, each
+// blended over a tenth of the nail's length.
+std::shared_ptr<const Texture> MakeNailTexture(const Color& bed, const Color& free_edge,
+                                               const Color& lunula, float lunula_end,
+                                               float free_edge_start);
+
 // Smooth 3-D value noise in [0, 1], deterministic.
 float ValueNoise(const Vec3& p);
 

@@ -116,6 +116,8 @@ void FrameBuilder::AddArm(const solver::ArmModel& model, Arm* arm) {
   const int sleeve_material = scene_->AddMaterial(raytrace::Material(options_.look.sleeve));
   raytrace::TriangleMesh skin_mesh = ToTriangleMesh(skin, skin_material, true);
   raytrace::TriangleMesh sleeve_mesh = ToTriangleMesh(sleeve, sleeve_material, true);
+  // Skin and nail detail baked on the rest meshes rides along as uv (scene/look.h).
+  skin_mesh.uvs = SkinDetailCoordinates(skin, segments, options_.look.skin.texture);
   if (!IsIdentity(options_.X_WK)) {
     ToWorld(options_.X_WK, &skin_mesh.positions, &skin_mesh.normals);
     ToWorld(options_.X_WK, &sleeve_mesh.positions, &sleeve_mesh.normals);
@@ -127,7 +129,11 @@ void FrameBuilder::AddArm(const solver::ArmModel& model, Arm* arm) {
   for (int f = 0; f < solver::kNumFingers; ++f) {
     const BodyMesh& nail = arm->meshes.nails[f];
     PH_CHECK(!nail.bone_hint.empty());
-    const int prototype = scene_->AddPrototype(ToTriangleMesh(nail, nail_material, false));
+    raytrace::TriangleMesh nail_mesh = ToTriangleMesh(nail, nail_material, false);
+    if (options_.look.nail.texture.kind == TextureSpec::Kind::kNail) {
+      nail_mesh.uvs = NailCoordinates(nail, segments[nail.bone_hint.front()]);
+    }
+    const int prototype = scene_->AddPrototype(std::move(nail_mesh));
     arm->nail_instances[f] = scene_->AddInstance(prototype, options_.X_WK);
   }
 }

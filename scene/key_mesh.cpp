@@ -114,6 +114,42 @@ void AddCap(const std::vector<Eigen::Vector2d>& ring, double y, bool top,
   }
 }
 
+// The walls of a loop (counter-clockwise seen from +y) from ya up to yb, facing away from the
+// loop's inside when `outward`, toward it otherwise: one quad an edge, the normal at a corner
+// shared by both edges when they turn by less than crease_deg, each edge's own otherwise.
+void AddWalls(const std::vector<Eigen::Vector2d>& loop, double ya, double yb, bool outward,
+              double crease_deg, raytrace::TriangleMesh* mesh) {
+  const size_t n = loop.size();
+  const double cos_crease = std::cos(crease_deg * M_PI / 180);
+  std::vector<Eigen::Vector2d> edge_n(n);  // outward, (x, z)
+  for (size_t i = 0; i < n; ++i) {
+    const Eigen::Vector2d e = loop[(i + 1) % n] - loop[i];
+    edge_n[i] = Eigen::Vector2d(-e.y(), e.x()).normalized();
+  }
+  auto corner = [&](size_t i, size_t edge) {
+    const Eigen::Vector2d& a = edge_n[(i + n - 1) % n];
+    const Eigen::Vector2d& b = edge_n[i % n];
+    const Eigen::Vector2d m = a.dot(b) >= cos_crease ? (a + b).normalized() : edge_n[edge];
+    const float sign = outward ? 1.0f : -1.0f;
+    return Vec3(sign * static_cast<float>(m.x()), 0, sign * static_cast<float>(m.y()));
+  };
+  for (size_t i = 0; i < n; ++i) {
+    const size_t j = (i + 1) % n;
+    const uint32_t base = static_cast<uint32_t>(mesh->positions.size());
+    mesh->positions.insert(mesh->positions.end(), {ToVec3(loop[i], ya), ToVec3(loop[j], ya),
+                                                   ToVec3(loop[j], yb), ToVec3(loop[i], yb)});
+    const Vec3 ni = corner(i, i), nj = corner(j, i);
+    mesh->normals.insert(mesh->normals.end(), {ni, nj, nj, ni});
+    if (outward) {
+      mesh->indices.insert(mesh->indices.end(),
+                           {base, base + 1, base + 2, base, base + 2, base + 3});
+    } else {
+      mesh->indices.insert(mesh->indices.end(),
+                           {base, base + 2, base + 1, base, base + 3, base + 2});
+    }
+  }
+}
+
 }  // namespace
 
 raytrace::TriangleMesh SweepOutline(const std::vector<Eigen::Vector2d>& outline,
@@ -217,6 +253,40 @@ void TransformMesh(const raytrace::Transform& X, raytrace::TriangleMesh* mesh) {
     p = X.Point(p);
   for (auto& n : mesh->normals)
     n = raytrace::Normalize(X_inv.TransposedVector(n));
+}
+
+raytrace::TriangleMesh BuildPrism(const std::vector<Eigen::Vector2d>& loop, double y0, double y1,
+                                  int material, double crease_deg) {
+  PH_CHECK(loop.size() >= 3 && y1 > y0);
+  raytrace::TriangleMesh mesh;
+  mesh.material = material;
+  AddWalls(loop, y0, y1, true, crease_deg, &mesh);
+  AddCap(loop, y0, false, &mesh);
+  AddCap(loop, y1, true, &mesh);
+  return mesh;
+}
+
+raytrace::TriangleMesh BuildTub(const std::vector<Eigen::Vector2d>& outer,
+                                const std::vector<Eigen::Vector2d>& inner, double y0,
+                                double y_floor, double y1, int material, double crease_deg) {
+  PH_CHECK(outer.size() >= 3 && outer.size() == inner.size() && y0 < y_floor && y_floor < y1);
+  raytrace::TriangleMesh mesh;
+  mesh.material = material;
+  AddWalls(outer, y0, y1, true, crease_deg, &mesh);
+  AddWalls(inner, y_floor, y1, false, crease_deg, &mesh);
+  AddCap(outer, y0, false, &mesh);
+  AddCap(inner, y_floor, true, &mesh);
+  // The rim's top: the band between the loops, point i of one facing point i of the other.
+  const size_t n = outer.size();
+  for (size_t i = 0; i < n; ++i) {
+    const size_t j = (i + 1) % n;
+    const uint32_t base = static_cast<uint32_t>(mesh.positions.size());
+    mesh.positions.insert(mesh.positions.end(), {ToVec3(outer[i], y1), ToVec3(outer[j], y1),
+                                                 ToVec3(inner[j], y1), ToVec3(inner[i], y1)});
+    mesh.normals.insert(mesh.normals.end(), 4, Vec3(0, 1, 0));
+    mesh.indices.insert(mesh.indices.end(), {base, base + 1, base + 2, base, base + 2, base + 3});
+  }
+  return mesh;
 }
 
 }  // namespace ph::scene

@@ -54,6 +54,19 @@ raytrace::TriangleMesh BuildKeyMesh(const solver::Key& key, const solver::Keyboa
 raytrace::TriangleMesh BuildRoundedBox(const Eigen::Vector3d& min, const Eigen::Vector3d& max,
                                        double bevel_m, int segments, int material);
 
+// A prism over a simple polygon `loop` ((x, z) pairs, m, counter-clockwise seen from +y) from y0
+// up to y1 (m): walls, a bottom and a top cap. Walls shade smoothly across a corner where the
+// edges turn by less than crease_deg, sharply elsewhere. Closed; normals outward.
+raytrace::TriangleMesh BuildPrism(const std::vector<Eigen::Vector2d>& loop, double y0, double y1,
+                                  int material, double crease_deg = 30);
+
+// The prism of `outer` from y0 up to y1 hollowed down to y_floor inside `inner` (as many points
+// as outer, point i of inner inside point i of outer; both counter-clockwise seen from +y): a
+// grand piano's rim around its inside. Closed; normals outward (into the hollow inside it).
+raytrace::TriangleMesh BuildTub(const std::vector<Eigen::Vector2d>& outer,
+                                const std::vector<Eigen::Vector2d>& inner, double y0,
+                                double y_floor, double y1, int material, double crease_deg = 30);
+
 // Applies X (positions and normals) to a mesh in place.
 void TransformMesh(const raytrace::Transform& X, raytrace::TriangleMesh* mesh);
 

@@ -1,12 +1,92 @@
 // Material presets of the piano and the player, and the spec → MaterialParams mapping.
 #include "scene/look.h"
 
+#include <algorithm>
+#include <cmath>
+
 #include "core/error.h"
 #include "raytrace/texture.h"
 
 namespace ph::scene {
+namespace {
+
+bool InUnit(float v) {
+  return v >= 0 && v <= 1;
+}
+
+float Smoothstep(float e0, float e1, float x) {
+  const float t = std::clamp((x - e0) / (e1 - e0), 0.0f, 1.0f);
+  return t * t * (3 - 2 * t);
+}
+
+// Fractal value noise in [0, 1] (raytrace::ValueNoise summed over octaves).
+float Fbm(raytrace::Vec3 p, int octaves) {
+  float sum = 0, amp = 0.5f, norm = 0;
+  for (int i = 0; i < octaves; ++i) {
+    sum += amp * raytrace::ValueNoise(p);
+    norm += amp;
+    amp *= 0.5f;
+    p *= 2.03f;
+  }
+  return sum / norm;
+}
+
+}  // namespace
 
 using raytrace::MaterialKind;
+
+std::vector<raytrace::Vec2> SkinDetailCoordinates(const BodyMesh& rest,
+                                                  const std::array<BoneSegment, kNumBones>& bones,
+                                                  const TextureSpec& t) {
+  if (t.kind != TextureSpec::Kind::kSkin) return {};
+  using raytrace::Vec3;
+  auto vec = [](const Eigen::Vector3d& v) {
+    return Vec3(static_cast<float>(v.x()), static_cast<float>(v.y()), static_cast<float>(v.z()));
+  };
+  std::vector<Vec3> knuckles, tips;
+  for (int finger = 1; finger <= solver::kNumFingers; ++finger) {
+    const int first = solver::FingerFirstJoint(finger);
+    // The thumb's MCP and IP (joints 9, 10); a finger's MCP, PIP and DIP flexion (first + 1..3).
+    for (int j = finger == 1 ? first + 2 : first + 1; j <= first + 3; ++j)
+      knuckles.push_back(vec(bones[j].head));
+    tips.push_back(vec(bones[first + 3].tail));
+  }
+  const float k2 = 1 / (2 * t.knuckle_radius_m * t.knuckle_radius_m);
+  const float t2 = 1 / (2 * t.fingertip_radius_m * t.fingertip_radius_m);
+  std::vector<raytrace::Vec2> uv(rest.positions.size());
+  for (size_t i = 0; i < uv.size(); ++i) {
+    const Vec3& p = rest.positions[i];
+    const Vec3& n = rest.normals[i];
+    const float back = Smoothstep(-0.3f, 0.5f, n.y);
+    float flush = 0;
+    for (const Vec3& k : knuckles)
+      flush =
+          std::max(flush, (0.4f + 0.6f * back) * std::exp(-k2 * raytrace::LengthSquared(p - k)));
+    for (const Vec3& k : tips)
+      flush = std::max(flush, std::exp(-t2 * raytrace::LengthSquared(p - k)));
+    // Fractal value noise stays mostly within 0.5 ± 0.15: stretched so that blotches show.
+    const float noise = Smoothstep(0.35f, 0.65f, Fbm(p * t.frequency_per_m, t.octaves));
+    uv[i].x = std::clamp(flush + t.mottle * noise, 0.0f, 1.0f);
+    uv[i].y = t.palm * Smoothstep(0.0f, 0.7f, -n.y);
+  }
+  return uv;
+}
+
+std::vector<raytrace::Vec2> NailCoordinates(const BodyMesh& nail, const BoneSegment& bone) {
+  const Eigen::Vector3d axis = (bone.tail - bone.head).normalized();
+  std::vector<double> along(nail.positions.size());
+  double lo = 1e30, hi = -1e30;
+  for (size_t i = 0; i < along.size(); ++i) {
+    const raytrace::Vec3& p = nail.positions[i];
+    along[i] = (Eigen::Vector3d(p.x, p.y, p.z) - bone.head).dot(axis);
+    lo = std::min(lo, along[i]);
+    hi = std::max(hi, along[i]);
+  }
+  std::vector<raytrace::Vec2> uv(along.size());
+  for (size_t i = 0; i < uv.size(); ++i)
+    uv[i] = {static_cast<float>(hi > lo ? (along[i] - lo) / (hi - lo) : 0), 0};
+  return uv;
+}
 
 raytrace::MaterialParams MakeMaterialParams(const MaterialSpec& spec) {
   raytrace::MaterialParams p;
@@ -36,8 +116,42 @@ raytrace::MaterialParams MakeMaterialParams(const MaterialSpec& spec) {
     case TextureSpec::Kind::kImage:
       p.base = raytrace::LoadImageTexture(t.path);
       break;
+    case TextureSpec::Kind::kSkin:
+      if (!(t.frequency_per_m > 0) || t.octaves < 1 || t.octaves > 12 ||
+          !(t.knuckle_radius_m > 0) || !(t.fingertip_radius_m > 0) || !InUnit(t.mottle) ||
+          !InUnit(t.palm) || !InUnit(t.roughness_variation)) {
+        throw Error("material \"" + spec.name +
+                    "\": a skin texture needs frequency_per_m > 0, 1..12 octaves, positive radii "
+                    "and mottle, palm and roughness_variation in [0, 1]");
+      }
+      p.base = raytrace::MakeSkinTexture(spec.base_color, t.a, t.b);
+      p.roughness_map = raytrace::MakeSkinRoughnessTexture(spec.roughness, t.roughness_variation);
+      if (spec.kind == MaterialKind::kSkin) {
+        p.subsurface.mode = raytrace::SubsurfaceParams::Mode::kArtist;
+      }
+      break;
+    case TextureSpec::Kind::kNail:
+      if (!(t.lunula_end >= 0 && t.lunula_end < t.free_edge_start && t.free_edge_start <= 1)) {
+        throw Error("material \"" + spec.name +
+                    "\": a nail texture needs 0 <= lunula_end < free_edge_start <= 1");
+      }
+      p.base =
+          raytrace::MakeNailTexture(spec.base_color, t.a, t.b, t.lunula_end, t.free_edge_start);
+      break;
   }
   return p;
+}
+
+void ValidatePianoOptions(const PianoOptions& o) {
+  const double r_tail = 0.5 * o.tail_width_m, s_cap = o.case_depth_m - r_tail;
+  if (!(o.tail_width_m > 2 * o.rim_thickness_m + 0.05 && o.bentside_start_m + 0.05 < s_cap &&
+        o.lid_front_m < s_cap && o.plate_depth_m > 0.02 &&
+        o.case_bottom_m + o.plate_depth_m + 0.02 < o.case_height_m)) {
+    throw Error(
+        "the grand's case needs tail_width_m > 2 rim_thickness_m + 0.05 m, bentside_start_m "
+        "+ 0.05 m and lid_front_m short of case_depth_m − tail_width_m / 2, and plate_depth_m "
+        "in (0.02 m, case_height_m − case_bottom_m − 0.02 m)");
+  }
 }
 
 MaterialSpec::operator raytrace::MaterialParams() const {
@@ -49,8 +163,10 @@ MaterialSpec SurfaceSkin(const MaterialSpec& skin) {
   const raytrace::Material walk(MakeMaterialParams(skin));
   MaterialSpec s = skin;
   s.kind = MaterialKind::kCoated;
-  // MakeMaterialParams gives the walk measured coefficients, which ignore the base colour
-  // and texture: its reflectance is one colour.
+  // A skin texture is the artist mode's albedo (and roughness), so it stays; without one the walk
+  // has Skin1's measured coefficients, which ignore the base colour: its reflectance is one
+  // colour.
+  if (skin.texture.kind == TextureSpec::Kind::kSkin) return s;
   s.base_color = walk.SubsurfaceAlbedo(raytrace::TextureContext{});
   s.texture = TextureSpec{};
   return s;
@@ -115,21 +231,43 @@ MaterialSpec KeyBedSpec() {
   return s;
 }
 
+// Gold paint on cast iron: a satin coat over a dark bronze-gold (the strings are not modelled).
+MaterialSpec PlateSpec() {
+  MaterialSpec s;
+  s.name = "plate";
+  s.kind = MaterialKind::kCoated;
+  s.base_color = {0.26f, 0.17f, 0.06f};
+  s.roughness = 0.3f;
+  s.ior = 1.5f;
+  return s;
+}
+
+// Light skin: a warm base, flushed toward red over the knuckles, the fingertips and in blotches,
+// paler on the palm's side; knuckles a little drier (rougher) than the rest.
 MaterialSpec SkinSpec() {
   MaterialSpec s;
   s.name = "skin";
   s.kind = MaterialKind::kSkin;
-  s.base_color = {0.62f, 0.42f, 0.33f};
-  s.roughness = 0.55f;
+  s.base_color = {0.64f, 0.41f, 0.29f};
+  s.texture.kind = TextureSpec::Kind::kSkin;
+  s.texture.a = {0.60f, 0.28f, 0.21f};
+  s.texture.b = {0.71f, 0.50f, 0.39f};
+  s.texture.frequency_per_m = 90;
+  s.texture.octaves = 3;
+  s.roughness = 0.5f;
   s.ior = 1.4f;
   return s;
 }
 
+// A pink nail bed under the plate, a paler lunula at the cuticle and a whitish free edge.
 MaterialSpec NailSpec() {
   MaterialSpec s;
   s.name = "nail";
   s.kind = MaterialKind::kCoated;
-  s.base_color = {0.72f, 0.52f, 0.47f};
+  s.base_color = {0.72f, 0.47f, 0.44f};
+  s.texture.kind = TextureSpec::Kind::kNail;
+  s.texture.a = {0.86f, 0.82f, 0.76f};
+  s.texture.b = {0.80f, 0.64f, 0.60f};
   s.roughness = 0.25f;
   s.ior = 1.5f;
   return s;

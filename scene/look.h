@@ -2,25 +2,47 @@
 // options structs that config/scene_config.cpp fills from TOML (config/scene/default.toml).
 #pragma once
 
+#include <array>
 #include <string>
+#include <vector>
 
 #include "raytrace/material.h"
 #include "raytrace/vec.h"
+#include "scene/body_mesh.h"
+#include "scene/skeleton.h"
 
 namespace ph::scene {
 
 // A procedural or image texture for a material's base colour, described by value so that it
 // can be read from and written to TOML (raytrace textures are opaque).
+// kSkin and kNail read coordinates baked into the mesh's uv on the rest pose
+// (SkinDetailCoordinates, NailCoordinates), so that they stay on the skin as it moves; on another
+// mesh they see its uv or barycentrics.
 struct TextureSpec {
-  enum class Kind { kNone, kNoise, kWood, kImage };
+  enum class Kind { kNone, kNoise, kWood, kImage, kSkin, kNail };
   Kind kind = Kind::kNone;
-  raytrace::Color a{0.8f, 0.8f, 0.8f};  // noise: one end; wood: the early (light) wood
-  raytrace::Color b{0.6f, 0.6f, 0.6f};  // noise: the other end; wood: the late (dark) wood
-  float frequency_per_m = 300;          // noise feature frequency, 1/m
-  int octaves = 3;                      // noise octaves
-  raytrace::Vec3 center{0, 0, 0};       // wood: a point on the ring axis (along x), W, m
-  float ring_spacing_m = 0.002f;        // wood: distance between rings, m
-  std::string path;                     // image: the file (8-bit files are sRGB)
+  // noise: one end; wood: the early (light) wood; skin: the flushed colour of knuckles,
+  // fingertips and blotches; nail: the whitish free edge
+  raytrace::Color a{0.8f, 0.8f, 0.8f};
+  // noise: the other end; wood: the late (dark) wood; skin: the paler palm; nail: the lunula
+  raytrace::Color b{0.6f, 0.6f, 0.6f};
+  float frequency_per_m = 300;     // noise, skin mottling: feature frequency, 1/m
+  int octaves = 3;                 // noise, skin mottling: octaves
+  raytrace::Vec3 center{0, 0, 0};  // wood: a point on the ring axis (along x), W, m
+  float ring_spacing_m = 0.002f;   // wood: distance between rings, m
+  std::string path;                // image: the file (8-bit files are sRGB)
+  // skin: the flush's Gaussian radius about each knuckle and each fingertip (m), the mottling's
+  // strength (0..1, added to the flush), how much paler the palm's side gets (0..1), and the
+  // fraction by which roughness rises on flushed skin and falls elsewhere (0..1)
+  float knuckle_radius_m = 0.006f;
+  float fingertip_radius_m = 0.008f;
+  float mottle = 0.35f;
+  float palm = 0.8f;
+  float roughness_variation = 0.25f;
+  // nail: where the lunula ends and the free edge starts, fractions of the nail's length from
+  // the cuticle
+  float lunula_end = 0.15f;
+  float free_edge_start = 0.86f;
 };
 
 // A material by value: what raytrace::MaterialParams holds, with the texture as a TextureSpec.
@@ -40,7 +62,10 @@ struct MaterialSpec {
 };
 
 // The path tracer's parameters (with the texture built); throws ph::Error for an unreadable
-// image texture. Parameter ranges are checked by raytrace::Material.
+// image texture or a texture parameter out of range. Parameter ranges of the material itself are
+// checked by raytrace::Material. A kSkin material with a kSkin texture scatters in the artist
+// mode (its colour from the texture, Skin1's radii) and takes its roughness from the same baked
+// coordinates; a kSkin material without one uses Skin1's measured coefficients.
 raytrace::MaterialParams MakeMaterialParams(const MaterialSpec& spec);
 
 // The presets of the piano and the player, after raytrace/material.h's.
@@ -49,6 +74,7 @@ MaterialSpec EbonySpec();    // black keys: a satin coat over dark grained wood
 MaterialSpec LacquerSpec();  // case, fallboard, name board, cheek blocks, key slip
 MaterialSpec FeltSpec();     // the red strip at the back of the keys
 MaterialSpec KeyBedSpec();   // the dark wood seen through the gaps between keys
+MaterialSpec PlateSpec();    // the gilded iron frame inside a grand's rim
 MaterialSpec SkinSpec();     // the hands' and forearms' skin slot
 MaterialSpec NailSpec();     // fingernails
 MaterialSpec SleeveSpec();   // the shirt sleeve and cuff
@@ -56,9 +82,24 @@ MaterialSpec FloorSpec();    // the studio floor
 
 // The skin slot without its subsurface walk, for quick previews: a coated diffuse material whose
 // base is the walk's diffuse reflectance (raytrace::Material::SubsurfaceAlbedo), so that the
-// hands keep the colour of the full render, under the same coat (roughness, IOR). A spec of
-// another kind than kSkin is returned unchanged.
+// hands keep the colour of the full render, under the same coat (roughness, IOR); a kSkin texture
+// is kept, being that reflectance. A spec of another kind than kSkin is returned unchanged.
 MaterialSpec SurfaceSkin(const MaterialSpec& skin);
+
+// The coordinates a kSkin texture reads, one a vertex of the rest-pose skin mesh (positions and
+// outward normals in K, m, at RestPose; bones numbered as scene/skeleton.h, their segments at the
+// rest pose): u, the flush: a Gaussian of knuckle_radius_m about each finger's MCP, PIP and DIP
+// joint and the thumb's MCP and IP (fuller on the back of the hand than on the palm's side) and
+// of fingertip_radius_m about each fingertip, plus `mottle` times fractal noise of the rest
+// position at frequency_per_m (contrast-stretched to [0, 1]); v, the pallor: `palm` times how far
+// the normal faces down (the palm's side of a hand that rests palm down above the keys). Both in
+// [0, 1]. Empty for a texture of another kind.
+std::vector<raytrace::Vec2> SkinDetailCoordinates(const BodyMesh& rest,
+                                                  const std::array<BoneSegment, kNumBones>& bones,
+                                                  const TextureSpec& texture);
+// The coordinates a kNail texture reads on the rest-pose nail of a distal bone with segment
+// `bone` (K, m): u from 0 at the nail's proximal end to 1 at its free end, along the bone.
+std::vector<raytrace::Vec2> NailCoordinates(const BodyMesh& nail, const BoneSegment& bone);
 
 // The piano's case and key shapes around solver::Keyboard's layout, all in frame K (m; y up,
 // the white key tops at y = 0, the front edge of the keys at z = 0, the hinge at z = −0.15).
@@ -93,20 +134,52 @@ struct PianoOptions {
   // back by fallboard_tilt_deg; heights above the white tops.
   double name_board_height_m = 0.060;
   double name_board_thickness_m = 0.022;
-  double fallboard_height_m = 0.150;
+  double fallboard_height_m = 0.040;
   double fallboard_thickness_m = 0.018;
   double fallboard_tilt_deg = 10;
-  // The case behind the fallboard: depth along −z and top above the white tops.
-  double case_depth_m = 0.60;
+  // A grand's case behind the fallboard: its length along −z from its front (the fallboard's
+  // back) to the tail, the rim's top above and its bottom below the white tops, and the fillet
+  // of the music desk's and the legs' edges. The spine (the bass side) is straight; the treble
+  // side runs straight for bentside_start_m, then the bentside curves in to tail_width_m (from
+  // the spine's outside) and the tail rounds it off.
+  double case_depth_m = 1.75;
   double case_height_m = 0.055;
   double case_bevel_m = 0.006;
+  double case_bottom_m = -0.27;
+  double bentside_start_m = 0.30;
+  double tail_width_m = 0.50;
+  double rim_thickness_m = 0.045;
+  // The iron frame (plate) inside the rim: its top below the rim's top.
+  double plate_depth_m = 0.07;
+  // The lid, hinged on the spine's top outer edge and open by lid_angle_deg (0: closed) on its
+  // prop stick; it begins lid_front_m behind the case's front (the front flap folded onto it).
+  double lid_angle_deg = 30;
+  double lid_thickness_m = 0.02;
+  double lid_front_m = 0.30;
+  // The music desk: a panel leaning back by desk_tilt_deg on a ledge desk_setback_m behind the
+  // case's front, centred on the keyboard; width, height and thickness in m.
+  bool music_desk = true;
+  double desk_width_m = 0.80;
+  double desk_height_m = 0.27;
+  double desk_thickness_m = 0.016;
+  double desk_tilt_deg = 16;
+  double desk_setback_m = 0.07;
+  // Three legs from the case's bottom down this far (0: none), square of leg_width_m.
+  double leg_length_m = 0.47;
+  double leg_width_m = 0.09;
 
   MaterialSpec ivory = IvorySpec();
   MaterialSpec ebony = EbonySpec();
   MaterialSpec lacquer = LacquerSpec();
   MaterialSpec felt = FeltSpec();
   MaterialSpec key_bed = KeyBedSpec();
+  MaterialSpec plate = PlateSpec();
 };
+
+// Throws ph::Error when the grand's case cannot be built from `options` (a tail wider than the
+// rim leaves, a bentside or lid starting behind the tail, a plate below the rim's bottom); the
+// tail no wider than the keyboard is checked where the keyboard is known (Piano).
+void ValidatePianoOptions(const PianoOptions& options);
 
 // A rectangular softbox: centre and the point it aims at, both in K relative to the keyboard
 // centre (the middle of the 88 keys' top at half the white-key length), m; width along the
@@ -135,7 +208,7 @@ struct EnvironmentOptions {
 struct StudioOptions {
   SoftboxOptions key{true, {0.30f, 1.80f, 0.60f}, {0.05f, 0, 0}, 1.2f, 0.9f, {10, 9.6f, 9}};
   SoftboxOptions fill{true, {-0.50f, 0.45f, 1.30f}, {0, 0, 0}, 1.4f, 0.8f, {1.5f, 1.6f, 1.9f}};
-  SoftboxOptions rim{true, {0.20f, 0.75f, -0.90f}, {0, 0.05f, 0}, 1.4f, 0.35f, {6, 6, 6.4f}};
+  SoftboxOptions rim{true, {1.20f, 0.45f, -0.55f}, {0.20f, 0.05f, 0}, 1.0f, 0.35f, {6, 6, 6.4f}};
   EnvironmentOptions environment;
   bool floor_enabled = true;
   double floor_y_m = -0.74;  // the floor under the white tops (keyboard height), K

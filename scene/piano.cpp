@@ -3,8 +3,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
 
 #include "core/check.h"
+#include "core/error.h"
 #include "scene/key_mesh.h"
 
 namespace ph::scene {
@@ -76,6 +78,7 @@ Piano::Piano(const solver::Keyboard& keyboard, const PianoOptions& options,
   lacquer_ = scene_->AddMaterial(raytrace::Material(MakeMaterialParams(options_.lacquer)));
   felt_ = scene_->AddMaterial(raytrace::Material(MakeMaterialParams(options_.felt)));
   key_bed_ = scene_->AddMaterial(raytrace::Material(MakeMaterialParams(options_.key_bed)));
+  plate_ = scene_->AddMaterial(raytrace::Material(MakeMaterialParams(options_.plate)));
   AddKeys();
   AddCase();
 }
@@ -151,12 +154,99 @@ void Piano::AddCase() {
     TransformMesh(lean, &fall);
     add(std::move(fall));
   }
-  // The case: the rim's top around and behind the keyboard, at the cheeks' outer width.
-  const double case_z1 =
-      board_z0 - o.fallboard_thickness_m -
-      (o.name_board_height_m + o.fallboard_height_m) * std::sin(o.fallboard_tilt_deg * M_PI / 180);
-  add(BuildRoundedBox(V(x_out0, bed_y0, case_z1 - o.case_depth_m),
-                      V(x_out1, o.case_height_m, case_z1), o.case_bevel_m, seg, lacquer_));
+  AddGrandBody(board_z0 - o.fallboard_thickness_m -
+                   (o.name_board_height_m + o.fallboard_height_m) *
+                       std::sin(o.fallboard_tilt_deg * M_PI / 180),
+               x_out0, x_out1 - x_out0, 0.5 * width);
+}
+
+void Piano::AddGrandBody(double z_front, double x_spine, double full_width, double x_centre) {
+  const PianoOptions& o = options_;
+  const double length = o.case_depth_m, r_tail = 0.5 * o.tail_width_m;
+  const double rim = o.rim_thickness_m, y_top = o.case_height_m;
+  ValidatePianoOptions(o);
+  if (!(o.tail_width_m <= full_width)) {
+    throw Error("piano: tail_width_m must not exceed the case's width at the keyboard, " +
+                std::to_string(full_width) + " m");
+  }
+  const double s_cap = length - r_tail;  // where the rounded tail begins, m behind the front
+  const double x_c = x_spine + r_tail;   // the tail's centre
+  // The case's width from the spine's outside at s behind the front, before the tail.
+  auto width_at = [&](double s) {
+    const double t = std::clamp((s - o.bentside_start_m) / (s_cap - o.bentside_start_m), 0.0, 1.0);
+    return o.tail_width_m + (full_width - o.tail_width_m) * 0.5 * (1 + std::cos(M_PI * t));
+  };
+  // The case's outline in plan from s_begin behind the front to the tail, moved inward by
+  // `inset`: the treble side front to back (straight, then the bentside's S-curve from the
+  // full width to the tail's, then the tail's quarter round), then the spine back to front.
+  constexpr int kSide = 24, kTail = 9;
+  auto loop = [&](double s_begin, double inset) {
+    std::vector<Eigen::Vector2d> right, left;
+    for (int k = 0; k < kSide; ++k) {
+      const double s = s_begin + (s_cap - s_begin) * k / (kSide - 1);
+      right.emplace_back(x_spine + width_at(s) - inset, z_front - s);
+      left.emplace_back(x_spine + inset, z_front - s);
+    }
+    for (int k = 1; k <= kTail; ++k) {
+      const double phi = (85.0 * M_PI / 180) * k / kTail, r = r_tail - inset;
+      right.emplace_back(x_c + r * std::cos(phi), z_front - s_cap - r * std::sin(phi));
+      left.emplace_back(x_c - r * std::cos(phi), z_front - s_cap - r * std::sin(phi));
+    }
+    std::vector<Eigen::Vector2d> out = right;
+    out.insert(out.end(), left.rbegin(), left.rend());
+    return out;
+  };
+  auto add = [&](raytrace::TriangleMesh mesh) {
+    TransformMesh(X_WK_, &mesh);
+    scene_->AddMesh(mesh);
+    case_meshes_.push_back(std::move(mesh));
+  };
+  const double y_plate = y_top - o.plate_depth_m, y_floor = y_plate - 0.012;
+  add(BuildTub(loop(0, 0), loop(rim, rim), o.case_bottom_m, y_floor, y_top, lacquer_));
+  add(BuildPrism(loop(rim + 0.006, rim + 0.006), y_floor, y_plate, plate_));
+
+  const float lid_rad = static_cast<float>(o.lid_angle_deg * M_PI / 180);
+  {
+    raytrace::TriangleMesh lid =
+        BuildPrism(loop(o.lid_front_m, 0), y_top, y_top + o.lid_thickness_m, lacquer_);
+    const raytrace::Vec3 hinge(static_cast<float>(x_spine), static_cast<float>(y_top), 0);
+    TransformMesh(Transform::Translate(hinge) * Transform::Rotate({0, 0, 1}, lid_rad) *
+                      Transform::Translate(-hinge),
+                  &lid);
+    add(std::move(lid));
+  }
+  using V = Eigen::Vector3d;
+  if (o.lid_angle_deg > 1) {
+    // The prop stick, upright on the bentside's rim a little behind where it starts curving.
+    const double s = o.bentside_start_m + 0.25 * (s_cap - o.bentside_start_m);
+    const double x = x_spine + width_at(s) - 0.5 * rim, z = z_front - s, h = 0.012;
+    // The lid's underside above the stick's side nearer the hinge; the far side ends inside it.
+    const double top = y_top + (x - h - x_spine) * std::tan(lid_rad);
+    add(BuildRoundedBox(V(x - h, y_top, z - h), V(x + h, top, z + h), 0, 1, lacquer_));
+  }
+  if (o.music_desk) {
+    const double z = z_front - o.desk_setback_m, hw = 0.5 * o.desk_width_m;
+    add(BuildRoundedBox(V(x_centre - hw, y_top, z - 0.03),
+                        V(x_centre + hw, y_top + 0.022, z + 0.025), 0.004, o.bevel_segments,
+                        lacquer_));
+    raytrace::TriangleMesh desk = BuildRoundedBox(V(x_centre - hw, 0, -o.desk_thickness_m),
+                                                  V(x_centre + hw, o.desk_height_m, 0),
+                                                  o.case_bevel_m, o.bevel_segments, lacquer_);
+    TransformMesh(
+        Transform::Translate({0, static_cast<float>(y_top + 0.022), static_cast<float>(z)}) *
+            Transform::Rotate({1, 0, 0}, static_cast<float>(-o.desk_tilt_deg * M_PI / 180)),
+        &desk);
+    add(std::move(desk));
+  }
+  if (o.leg_length_m > 0) {
+    const double lw = o.leg_width_m, y0 = o.case_bottom_m - o.leg_length_m;
+    const double z0 = z_front - 0.03 - lw;
+    for (const V& corner : {V(x_spine + 0.03, y0, z0), V(x_spine + full_width - 0.03 - lw, y0, z0),
+                            V(x_c - 0.5 * lw, y0, z_front - s_cap - 0.05)}) {
+      add(BuildRoundedBox(corner, V(corner.x() + lw, o.case_bottom_m, corner.z() + lw),
+                          o.case_bevel_m, o.bevel_segments, lacquer_));
+    }
+  }
 }
 
 void Piano::SetKeyDepressions(const std::array<double, solver::kNumKeys>& depression) {

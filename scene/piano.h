@@ -1,5 +1,6 @@
 // The piano in the scene: 88 key instances that turn about their hinges, and the case around
-// them (key bed, key slip, cheek blocks, felt, name board, fallboard, case), from the same
+// them (key bed, key slip, cheek blocks, felt, name board, fallboard, a grand's rim, plate, lid
+// on its prop stick, music desk and legs), from the same
 // solver::Keyboard layout the motion planner uses.
 #pragma once
 
@@ -43,12 +44,15 @@ class Piano {
  private:
   void AddKeys();
   void AddCase();
+  // The grand's rim, plate, lid on its prop stick, music desk and legs behind z_front (K, m),
+  // the spine's outside at x_spine, full_width wide at the front, the desk centred on x_centre.
+  void AddGrandBody(double z_front, double x_spine, double full_width, double x_centre);
 
   solver::Keyboard keyboard_;
   PianoOptions options_;
   raytrace::Transform X_WK_;
   raytrace::Scene* scene_;
-  int ivory_ = 0, ebony_ = 0, lacquer_ = 0, felt_ = 0, key_bed_ = 0;
+  int ivory_ = 0, ebony_ = 0, lacquer_ = 0, felt_ = 0, key_bed_ = 0, plate_ = 0;
   std::vector<raytrace::TriangleMesh> prototype_meshes_;
   std::vector<int> prototype_ids_;  // scene mesh ids of prototype_meshes_
   std::array<int, solver::kNumKeys> prototype_of_{};

@@ -124,7 +124,10 @@ TEST(RenderPresets, BadFilesFailAtTheirLineAndColumn) {
 // the film render's albedo AOV shows on the hands as (0.625, 0.387, 0.243) (frame 300 of Für
 // Elise); other materials pass unchanged.
 TEST(RenderPresets, SurfaceSkinKeepsTheWalksColourAndTheCoat) {
-  const scene::MaterialSpec walk = scene::SkinSpec();
+  // The measured walk (no skin texture: the default's baked variation is kept as it is, see
+  // tests/scene/look_test.cpp).
+  scene::MaterialSpec walk = scene::SkinSpec();
+  walk.texture = scene::TextureSpec{};
   const scene::MaterialSpec surface = scene::SurfaceSkin(walk);
   EXPECT_EQ(surface.kind, raytrace::MaterialKind::kCoated);
   EXPECT_EQ(surface.roughness, walk.roughness);

@@ -12,7 +12,9 @@
 #include <set>
 #include <tuple>
 
+#include "core/error.h"
 #include "scene/key_mesh.h"
+#include "scene/studio.h"
 
 namespace ph::scene {
 namespace {
@@ -263,6 +265,73 @@ TEST(KeyMesh, FilletedBoxIsClosedWithTheRoundedVolume) {
   const double cut =
       (1 - M_PI / 4) * r * r * 2 * (0.1 + 0.2) - 4 * (5.0 / 3 - M_PI / 2) * r * r * r;
   EXPECT_NEAR(Volume(box), 0.1 * 0.05 * 0.2 - cut, 1.2e-7);
+}
+
+// A vertical ray down onto the open lid meets its top where the hinge's turn puts it: at x
+// beyond the spine's outside by d, y = top + d tan θ + thickness / cos θ.
+TEST(Piano, LidOpensAboutItsHingeOnTheSpine) {
+  const solver::Keyboard& keyboard = solver::DefaultKeyboard();
+  for (double angle : {0.0, 20.0, 35.0}) {
+    raytrace::Scene scene;
+    PianoOptions options;
+    options.lid_angle_deg = angle;
+    options.music_desk = false;
+    Piano piano(keyboard, options, Transform(), &scene);
+    scene.Commit();
+    const solver::Key& first = keyboard.keys().front();
+    // The case's width starts at x = 0 less the cheek block and its gap (Piano::AddCase).
+    const double x_spine = -options.cheek_gap_m - options.cheek_width_m;
+    // Behind the lid's front edge, over the spine's half of the case (inside its outline).
+    const double z = first.back_z - 0.8, t = std::tan(angle * M_PI / 180);
+    for (double d : {0.1, 0.3, 0.5}) {
+      const raytrace::Ray ray{Vec3(static_cast<float>(x_spine + d), 3.0f, static_cast<float>(z)),
+                              Vec3(0, -1, 0)};
+      const auto hit = scene.Intersect(ray);
+      ASSERT_TRUE(hit.has_value()) << angle << " " << d;
+      const double expected =
+          options.case_height_m + d * t + options.lid_thickness_m / std::cos(angle * M_PI / 180);
+      EXPECT_NEAR(hit->p.y, expected, 1e-4) << angle << " " << d;
+    }
+  }
+}
+
+// The case, lid and music desk leave the key and fill lights in sight of the hands over the
+// keys, and the rim light in sight of the keys from C5 up.
+TEST(Piano, CaseLeavesTheSoftboxesInSightOfTheKeys) {
+  raytrace::Scene scene;
+  const solver::Keyboard& keyboard = solver::DefaultKeyboard();
+  Piano piano(keyboard, PianoOptions{}, Transform(), &scene);
+  scene.Commit();
+  const StudioOptions studio;
+  const Eigen::Vector3d c = KeyboardCentre(keyboard);
+  const Vec3 centre(static_cast<float>(c.x()), 0, static_cast<float>(c.z()));
+  for (int pitch = 33; pitch <= 100; pitch += 3) {
+    const solver::Key& k = keyboard.key(pitch);
+    const Vec3 hand(static_cast<float>(k.centre_x), 0.06f, static_cast<float>(k.front_z - 0.04));
+    std::vector<const SoftboxOptions*> boxes = {&studio.key, &studio.fill};
+    if (pitch >= 72) boxes.push_back(&studio.rim);
+    for (const SoftboxOptions* box : boxes) {
+      const Vec3 to = centre + box->centre_m - hand;
+      const raytrace::Ray ray{hand, raytrace::Normalize(to), raytrace::Length(to)};
+      const auto hit = scene.Intersect(ray);
+      EXPECT_FALSE(hit.has_value()) << pitch << " " << box->centre_m.x << " hit at "
+                                    << (hit ? hit->p.x : 0) << " " << (hit ? hit->p.y : 0) << " "
+                                    << (hit ? hit->p.z : 0);
+    }
+  }
+}
+
+TEST(Piano, RejectsACaseItCannotBuild) {
+  const solver::Keyboard& keyboard = solver::DefaultKeyboard();
+  for (auto bad : {+[](PianoOptions& o) { o.tail_width_m = 2.0; },
+                   +[](PianoOptions& o) { o.bentside_start_m = 1.6; },
+                   +[](PianoOptions& o) { o.lid_front_m = 1.7; },
+                   +[](PianoOptions& o) { o.plate_depth_m = 0.5; }}) {
+    raytrace::Scene scene;
+    PianoOptions options;
+    bad(options);
+    EXPECT_THROW(Piano(keyboard, options, Transform(), &scene), Error);
+  }
 }
 
 }  // namespace
