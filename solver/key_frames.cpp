@@ -187,6 +187,20 @@ std::vector<KeyFrame> PlanKeyFrames(const scores::Performance& performance, scor
       assign(f, i, FingerRole::kHolding, pressed);
     if (lift < frames.size() && lift > off) assign(lift, i, FingerRole::kReleased, above);
   }
+  // A key struck again by another finger (a repeated note with a change of finger): the finger
+  // that let it go gets out of the way instead of waiting over it, where the other one comes
+  // down (two pads at one point made the IK jump between frames a millisecond apart and the
+  // key went down 29 ms early: Für Elise corpus, A2 in bar 69, method A, group b).
+  for (KeyFrame& frame : frames)
+    for (FingerTarget& released : frame.fingers) {
+      if (released.role != FingerRole::kReleased) continue;
+      for (const FingerTarget& other : frame.fingers)
+        if (&other != &released && other.pitch == released.pitch &&
+            Priority(other.role) > Priority(FingerRole::kReleased)) {
+          released = FingerTarget{};
+          break;
+        }
+    }
   return frames;
 }
 

@@ -84,7 +84,8 @@ std::vector<double> PlayedReleases(const scores::Performance& performance,
 //  and the onset, whichever is later (so the hand never has to get there in less time than it
 //  then waits), and is dropped when less than min_pre_keying_s would remain. When one finger gets
 //  two roles at one frame, keying and holding win over pre-keying, which wins over released;
-//  between equals, the later note.
+//  between equals, the later note. A finger released over a key that another finger pre-keys,
+//  strikes or holds at that frame (a repeated note with a change of finger) is free there.
 std::vector<KeyFrame> PlanKeyFrames(const scores::Performance& performance, scores::Hand hand,
                                     const Keyboard& keyboard, const KeyFrameOptions& options,
                                     std::vector<std::string>* warnings = nullptr);

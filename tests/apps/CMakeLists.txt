@@ -42,3 +42,10 @@ ph_add_test(compare_render_test compare_render_test.cpp LIBS nlohmann_json::nloh
             PkgConfig::OIIO LABELS slow)
 target_compile_definitions(compare_render_test PRIVATE PH_PIANOHANDS="$<TARGET_FILE:pianohands>")
 add_dependencies(compare_render_test pianohands)
+
+# `pianohands motion` then `pianohands metrics`: the file's metrics equal the in-memory ones.
+ph_add_test(motion_metrics_command_test motion_metrics_command_test.cpp
+            LIBS ph_solver ph_scores nlohmann_json::nlohmann_json)
+target_compile_definitions(motion_metrics_command_test PRIVATE
+                           PH_PIANOHANDS="$<TARGET_FILE:pianohands>")
+add_dependencies(motion_metrics_command_test pianohands)
