@@ -62,7 +62,27 @@ struct RenderFlags {
   double shutter_deg = -1;                   // motion blur; < 0: the preset's
   int shutter_steps = 0;                     // 0: the preset's
   bool shutter_open_at_frame = false;        // else centred on the frame's time
+  std::string crop;                          // "X,Y,W,H" of the image; empty: all of it
 };
+
+// "X,Y,W,H" (pixels, from the top-left corner) inside an image of width × height, into
+// options->crop_x/y and the film size; ph::Error quoting the text otherwise.
+void ParseCrop(const std::string& s, int width, int height, rt::RenderOptions* options) {
+  int v[4] = {};
+  int used = 0;
+  const bool parsed =
+      std::sscanf(s.c_str(), "%d,%d,%d,%d%n", &v[0], &v[1], &v[2], &v[3], &used) == 4 &&
+      used == static_cast<int>(s.size());
+  if (!parsed || v[0] < 0 || v[1] < 0 || v[2] <= 0 || v[3] <= 0 || v[0] + v[2] > width ||
+      v[1] + v[3] > height) {
+    throw Error("--crop: expected X,Y,W,H inside the " + std::to_string(width) + "x" +
+                std::to_string(height) + " image, got '" + s + "'");
+  }
+  options->crop_x = v[0];
+  options->crop_y = v[1];
+  options->width = v[2];
+  options->height = v[3];
+}
 
 // "180 deg centred, 5 steps" or "off": the shutter as the EXR header records it.
 std::string ShutterText(const ph::raytrace::ShutterOptions& s, int steps) {
@@ -165,6 +185,7 @@ void Run(RenderFlags f) {
                   {"hands", f.score.hands},
                   {"width", width},
                   {"height", height},
+                  {"crop", f.crop},
                   {"spp", spp},
                   {"max_depth", max_depth},
                   {"seed", f.seed},
@@ -219,6 +240,8 @@ void Run(RenderFlags f) {
   ro.threads = threads;
   ro.path.max_depth = max_depth;
   ro.adaptive = preset.adaptive;
+  // The camera keeps the whole image's size; the film is the crop's.
+  if (!f.crop.empty()) ParseCrop(f.crop, width, height, &ro);
   ro.shutter.enabled = shutter_deg > 0 && shutter_steps >= 2;
   if (ro.shutter.enabled) {
     ro.shutter.angle_deg = static_cast<float>(shutter_deg);
@@ -243,7 +266,8 @@ void Run(RenderFlags f) {
 
   std::optional<rt::DenoiseOptions> denoise_options;
   if (denoise) {
-    denoise_options.emplace();
+    // A few samples a pixel (the preview's 2) take the denoiser's parameters for them.
+    denoise_options.emplace(spp < 8 ? rt::FewSampleDenoiseOptions() : rt::DenoiseOptions{});
     denoise_options->threads = threads;
     denoise_options->regression = preset.denoise_regression;
   }
@@ -349,6 +373,8 @@ void AddRenderCommand(CLI::App& app) {
       ->check(CLI::Range(1, 129));
   cmd->add_flag("--shutter-open-at-frame", f->shutter_open_at_frame,
                 "The shutter opens at each frame's time instead of centring on it");
+  cmd->add_option("--crop", f->crop,
+                  "Render only the window X,Y,W,H (px) of the image, each pixel as in the whole");
   cmd->add_flag("--plan", f->plan,
                 "Print the frames to draw and their folder as JSON, and render nothing");
   cmd->callback([f] { Run(*f); });

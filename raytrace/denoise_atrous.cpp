@@ -27,7 +27,58 @@ float MinusLogNear1(float c) {
   return u * (1 + u * (0.5f + u * (1.0f / 3 + u * 0.25f)));
 }
 
+// The exponent of the à-trous weight of q about p for their normals, depths and albedos
+// (q offset (dx, dy) pixels from p), or a value above kMaxExponent when q is to be skipped.
+float GuideExponent(const Guide& gp, const Guide& gq, int dx, int dy, const DenoiseOptions& o) {
+  if (gp.hit != gq.hit) return 2 * kMaxExponent;
+  if (!gp.hit) return 0;
+  float e = 0;
+  const float cos_n = std::min(Dot(gp.n, gq.n), 1.0f);
+  if (o.sigma_normal > 0) {
+    if (cos_n <= 0) return 2 * kMaxExponent;
+    e += o.sigma_normal * (cos_n >= kSeriesMin ? MinusLogNear1(cos_n) : -std::log(cos_n));
+  }
+  const float expected_dz = o.sigma_depth * (gp.gx * std::abs(dx) + gp.gy * std::abs(dy));
+  e += std::abs(gp.z - gq.z) / (expected_dz + 1e-3f * gp.z + 1e-6f);
+  e += MaxComponent(Abs(gp.albedo - gq.albedo)) / o.sigma_albedo;
+  return e;
+}
+
 }  // namespace
+
+void EstimateVarianceSpatially(const Film& film, const std::vector<Guide>& guide, int below_spp,
+                               const DenoiseOptions& o, int threads, Demodulated* d) {
+  if (below_spp <= 1 || film.sample_count.size() != guide.size()) return;
+  const int w = film.width, h = film.height;
+  const std::vector<float> own = d->var;
+  std::vector<float> lum(guide.size());
+  for (size_t i = 0; i < lum.size(); ++i)
+    lum[i] = Luminance(d->c[i]);
+  ForRows(h, threads, [&](int y) {
+    for (int x = 0; x < w; ++x) {
+      const size_t p = film.Index(x, y);
+      const float spp = film.sample_count[p];
+      if (!(spp >= 1 && spp < static_cast<float>(below_spp))) continue;
+      double sw = 0, s1 = 0, s2 = 0;
+      for (int dy = -3; dy <= 3; ++dy) {
+        for (int dx = -3; dx <= 3; ++dx) {
+          const int qx = x + dx, qy = y + dy;
+          if (qx < 0 || qy < 0 || qx >= w || qy >= h) continue;
+          const size_t q = film.Index(qx, qy);
+          const float e = q == p ? 0 : GuideExponent(guide[p], guide[q], dx, dy, o);
+          if (e > kMaxExponent) continue;
+          const double k = std::exp(-e);
+          sw += k;
+          s1 += k * lum[q];
+          s2 += k * lum[q] * lum[q];
+        }
+      }
+      // The centre counts, so sw ≥ 1. A lone pixel keeps its own estimate.
+      const double mean = s1 / sw;
+      d->var[p] = sw > 1.5 ? static_cast<float>(std::max(0.0, s2 / sw - mean * mean)) : own[p];
+    }
+  });
+}
 
 void ClampFireflies(const Film& film, const std::vector<Guide>& guide, float k, int threads,
                     Demodulated* d) {

@@ -53,6 +53,14 @@ struct Demodulated {
 Demodulated Demodulate(const std::vector<Guide>& guide, const std::vector<Color>& beauty,
                        const std::vector<Color>& variance, float variance_scale);
 
+// Replaces d->var of the pixels with fewer than `below_spp` samples (film.sample_count, and
+// at least 1) by the variance of the demodulated luminance over the 7×7 pixels about them
+// that see the same surface (weights on normal, depth and albedo as the à-trous passes',
+// none on luminance): where the light is locally flat it is the variance of one pixel's
+// value, where it is not it overstates the noise, which only blurs more.
+void EstimateVarianceSpatially(const Film& film, const std::vector<Guide>& guide, int below_spp,
+                               const DenoiseOptions& o, int threads, Demodulated* d);
+
 // Scales down fireflies: pixels whose luminance stands more than k standard deviations above
 // that of their 5×5 neighbourhood while their own noise could explain the step (it is less
 // than 3 of their own standard deviations): one rare path in a few dozen samples. A true

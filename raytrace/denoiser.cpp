@@ -119,6 +119,10 @@ std::vector<Color> DenoiseHalves(const Film& film, const std::vector<Guide>& gui
     // A half has half the samples: twice the variance of the full pixel's mean.
     Demodulated d = denoise::Demodulate(guide, *input[h], film.variance, 2);
     if (o.firefly_sigma > 0) denoise::ClampFireflies(film, guide, o.firefly_sigma, threads, &d);
+    // After the clamp, which needs the pixel's own spread. A half has half of each pixel's
+    // samples.
+    denoise::EstimateVarianceSpatially(film, guide, 2 * o.spatial_variance_below_spp, o, threads,
+                                       &d);
     f[h][2] = d.c;
     denoise::AtrousFilter(film, guide, o, threads, &d);
     f[h][1] = denoise::RegressionFilter(film, guide, f[h][2], d, o, threads);
@@ -129,10 +133,22 @@ std::vector<Color> DenoiseHalves(const Film& film, const std::vector<Guide>& gui
 
 }  // namespace
 
+DenoiseOptions FewSampleDenoiseOptions() {
+  DenoiseOptions o;
+  o.sigma_luminance = 8;
+  o.sigma_normal = 8;
+  o.sigma_depth = 6;
+  o.sigma_albedo = 0.2f;
+  return o;
+}
+
 std::vector<Color> Denoise(const Film& film, const DenoiseOptions& o) {
   if (!(o.levels >= 0 && o.levels <= 12 && o.sigma_luminance > 0 && o.sigma_normal >= 0 &&
-        o.sigma_depth > 0 && o.sigma_albedo > 0 && o.threads >= 0)) {
-    throw Error("denoise: levels must lie in [0, 12], the sigmas must be positive");
+        o.sigma_depth > 0 && o.sigma_albedo > 0 && o.threads >= 0 &&
+        o.spatial_variance_below_spp >= 0)) {
+    throw Error(
+        "denoise: levels must lie in [0, 12], the sigmas must be positive, the spatial "
+        "variance's spp bound not negative");
   }
   if (!(o.regression_radius >= 1 && o.regression_radius <= 16 && o.regression_stride >= 1 &&
         o.regression_stride <= o.regression_radius && o.regression_bandwidth > 0 &&
@@ -152,6 +168,7 @@ std::vector<Color> Denoise(const Film& film, const DenoiseOptions& o) {
   }
   Demodulated d = denoise::Demodulate(guide, film.beauty, film.variance, 1);
   if (o.firefly_sigma > 0) denoise::ClampFireflies(film, guide, o.firefly_sigma, threads, &d);
+  denoise::EstimateVarianceSpatially(film, guide, o.spatial_variance_below_spp, o, threads, &d);
   denoise::AtrousFilter(film, guide, o, threads, &d);
   std::vector<Color> out(n);
   for (size_t i = 0; i < n; ++i)

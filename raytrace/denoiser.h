@@ -25,6 +25,11 @@ struct DenoiseOptions {
   // Fireflies (see ClampFireflies in denoise_atrous.h) are scaled down to this many standard
   // deviations above their neighbourhood; 0 keeps them.
   float firefly_sigma = 2;
+  // Pixels with fewer samples than this (but at least one) take the variance of their
+  // luminance from a 7×7 neighbourhood on the same surface instead of from their own few
+  // samples (Schied et al. 2017, §4.3: their estimate while a pixel's history is short); with
+  // two samples a pixel's own variance is 0 as often as the samples happen to agree. 0 never.
+  int spatial_variance_below_spp = 8;
   // The regression stage, when the film has its two half buffers (Film::beauty_even/odd):
   // each half is filtered alone, by the à-trous passes and by a first-order regression on the
   // features guided by them (raytrace/denoise_regression.h), and the two filters and the
@@ -40,6 +45,13 @@ struct DenoiseOptions {
   int blend_radius = 4;               // s: the blend is fitted in windows of (2s + 1)² pixels
   int threads = 0;                    // 0: all cores; the result does not depend on it
 };
+
+// The à-trous parameters for films of a few samples a pixel (fewer than 8, e.g. the preview's
+// 2): there the normal, depth and albedo AOVs are themselves the means of one or two samples
+// (ragged at edges, the skin's bumps in the normal), so their edge-stopping is looser (σ_n 8,
+// σ_z 6, σ_albedo 0.2) and the luminance's, whose variance is the spatial estimate, is
+// σ_l 8. Chosen on frame 150 of the Für Elise preview against a 256-spp render of it.
+DenoiseOptions FewSampleDenoiseOptions();
 
 // Returns the denoised beauty (linear RGB, rows from the top, film.width × film.height).
 // Reads film.beauty, variance, albedo, normal, depth, coverage and the half buffers when

@@ -36,10 +36,13 @@ void SamplePixel(const Scene& scene, const Camera& camera, const Filter& filter,
                  TileWork* work) {
   Sampler sampler(o.seed, o.frame);
   for (int i = begin; i < end; ++i) {
-    sampler.StartPixelSample(x, y, static_cast<uint32_t>(i));
+    // The pixel's place in the camera's image: its seeds and ray are those of the uncropped
+    // image.
+    const int cx = x + o.crop_x, cy = y + o.crop_y;
+    sampler.StartPixelSample(cx, cy, static_cast<uint32_t>(i));
     const Vec2 offset = filter.Sample(sampler.Get2D());
     const Vec2 lens = sampler.Get2D();
-    Ray ray = camera.GenerateRay({x + 0.5f + offset.x, y + 0.5f + offset.y}, lens);
+    Ray ray = camera.GenerateRay({cx + 0.5f + offset.x, cy + 0.5f + offset.y}, lens);
     // Without motion blur the frame's time is the middle of a centred shutter, else its start.
     ray.time = o.shutter.enabled ? sampler.Get1D() : (o.shutter.centred ? 0.5f : 0.0f);
     FirstHit first;
@@ -133,6 +136,7 @@ Film Render(const Scene& scene, const Camera& camera, const RenderOptions& o, Re
   if (o.spp < 1) throw Error("render: at least one sample per pixel");
   if (o.path.max_depth < 1) throw Error("render: the maximum depth must be at least 1");
   if (o.tile_px < 1 || o.threads < 0) throw Error("render: bad tile size or thread count");
+  if (o.crop_x < 0 || o.crop_y < 0) throw Error("render: the crop's corner must not be negative");
   if (!(o.shutter.angle_deg > 0 && o.shutter.angle_deg <= 360)) {
     throw Error("render: the shutter angle must lie in (0, 360] degrees");
   }

@@ -44,6 +44,10 @@ struct RenderOptions {
   uint32_t frame = 0;  // frame number: a different pattern per frame of a sequence
   int threads = 0;     // 0: all cores
   int tile_px = 16;
+  // A crop: the film's width × height pixels are those from (crop_x, crop_y) on of the image
+  // the camera was made for (pixels from its top-left corner), each the same bytes as in the
+  // whole image. 0, 0 with the camera's own size renders the whole image.
+  int crop_x = 0, crop_y = 0;
   PathOptions path;
   FilterParams filter;
   AdaptiveOptions adaptive;

@@ -30,6 +30,6 @@ if(PH_BENCHMARKS)
   ph_target_defaults(raytrace_benchmark)
   # Not a Google Benchmark: one measurement of error against a reference at equal time.
   add_executable(raytrace_denoise_benchmark denoise_benchmark.cpp)
-  target_link_libraries(raytrace_denoise_benchmark PRIVATE ph_raytrace_test_scenes)
+  target_link_libraries(raytrace_denoise_benchmark PRIVATE ph_raytrace_test_scenes PkgConfig::OIIO)
   ph_target_defaults(raytrace_denoise_benchmark)
 endif()

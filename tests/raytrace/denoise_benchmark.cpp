@@ -1,6 +1,12 @@
 // Measures raw, adaptive and denoised renders of the denoiser scene against a high-spp
 // reference: relative MSE, SSIM and CPU time, and the denoiser's time on a 1920×1080 film.
 // Usage: raytrace_denoise_benchmark [--size W H] [--ref-spp N] [--out DIR]
+//        raytrace_denoise_benchmark --compare REFERENCE.exr IMAGE.exr... (the R, G, B of each
+//        EXR, e.g. frames of `pianohands render`, against the reference's; IMAGE.exr:raw reads
+//        a denoised frame's raw.R, G, B)
+//        raytrace_denoise_benchmark --denoise-exr FRAME.exr SPP OUT (a frame's raw beauty and
+//        AOVs denoised by the à-trous passes with the default options and no spatial variance
+//        and with FewSampleDenoiseOptions, as OUT_before/after.png, and the CPU time of each)
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -10,6 +16,9 @@
 #include <string>
 #include <vector>
 
+#include <OpenImageIO/imageio.h>
+
+#include "core/error.h"
 #include "raytrace/denoise_atrous.h"
 #include "raytrace/denoise_regression.h"
 #include "raytrace/denoiser.h"
@@ -214,7 +223,93 @@ int DenoiseHd(const Setup& s, const Scene& scene) {
   return 0;
 }
 
+// A film from the layers of a frame's EXR (raytrace/image_io.h): the raw beauty, variance,
+// albedo, normal and depth; coverage 1 where something was hit and `spp` samples a pixel.
+Film ReadFrame(const std::string& path, int spp) {
+  auto in = OIIO::ImageInput::open(path);
+  if (!in) throw Error("cannot open " + path);
+  const OIIO::ImageSpec spec = in->spec();
+  std::vector<float> px(static_cast<size_t>(spec.width) * spec.height * spec.nchannels);
+  if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, px.data()))
+    throw Error("cannot read " + path);
+  Film film(spec.width, spec.height);
+  auto channel = [&](const char* name) {
+    const int c = spec.channelindex(name);
+    if (c < 0) throw Error(path + ": no channel " + name);
+    return c;
+  };
+  const bool denoised = spec.channelindex("raw.R") >= 0;
+  const int b = channel(denoised ? "raw.R" : "R"), v = channel("variance.R"),
+            a = channel("albedo.R"), nx = channel("N.X"), z = channel("depth.Z");
+  for (size_t i = 0; i < film.beauty.size(); ++i) {
+    const float* p = &px[i * spec.nchannels];
+    film.beauty[i] = Color(p[b], p[b + 1], p[b + 2]);
+    film.variance[i] = Color(p[v], p[v + 1], p[v + 2]);
+    film.albedo[i] = Color(p[a], p[a + 1], p[a + 2]);
+    film.normal[i] = Vec3(p[nx], p[nx + 1], p[nx + 2]);
+    film.depth[i] = p[z];
+    film.coverage[i] = p[z] > 0 ? 1.0f : 0.0f;
+    film.sample_count[i] = static_cast<float>(spp);
+  }
+  return film;
+}
+
+int DenoiseExr(const std::string& path, int spp, const std::string& out) {
+  Film film = ReadFrame(path, spp);
+  Setup s;
+  s.width = film.width;
+  s.height = film.height;
+  s.out = fs::path(out).parent_path();
+  const std::string stem = fs::path(out).filename().string();
+  for (const bool after : {false, true}) {
+    // PH_DN (see Tuned) changes the "after" options.
+    DenoiseOptions o = !after                 ? DenoiseOptions{}
+                       : std::getenv("PH_DN") ? Tuned()
+                                              : FewSampleDenoiseOptions();
+    o.regression = false;
+    o.threads = 2;
+    if (!after) o.spatial_variance_below_spp = 0;
+    const std::clock_t cpu = std::clock();
+    const auto img = Denoise(film, o);
+    std::printf("%s: %.3f CPU s\n", after ? "after" : "before", CpuSeconds(cpu));
+    WritePreview(s, stem + (after ? "_after" : "_before"), img);
+  }
+  WritePreview(s, stem + "_raw", film.beauty);
+  return 0;
+}
+
+// relMSE and SSIM of each image against the first.
+int Compare(int argc, char** argv) {
+  Setup s;
+  const std::vector<Color> ref = ReadRgb(argv[2], &s.width, &s.height);
+  std::printf("%-60s %11s %8s\n", "image", "relMSE", "SSIM");
+  for (int i = 3; i < argc; ++i) {
+    const std::string arg = argv[i];
+    const bool raw = arg.size() > 4 && arg.substr(arg.size() - 4) == ":raw";
+    std::vector<Color> img;
+    int w = 0, h = 0;
+    if (raw) {
+      const Film film = ReadFrame(arg.substr(0, arg.size() - 4), 1);
+      img = film.beauty;
+      w = film.width;
+      h = film.height;
+    } else {
+      img = ReadRgb(arg, &w, &h);
+    }
+    if (w != s.width || h != s.height) {
+      std::fprintf(stderr, "%s: %dx%d, the reference is %dx%d\n", argv[i], w, h, s.width, s.height);
+      return 1;
+    }
+    std::printf("%-60s %11.3e %8.4f\n", argv[i], RelativeMse(img, ref),
+                Ssim(img, ref, s.width, s.height));
+  }
+  return 0;
+}
+
 int Main(int argc, char** argv) {
+  if (argc >= 4 && std::string(argv[1]) == "--compare") return Compare(argc, argv);
+  if (argc == 5 && std::string(argv[1]) == "--denoise-exr")
+    return DenoiseExr(argv[2], std::atoi(argv[3]), argv[4]);
   Setup s;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];

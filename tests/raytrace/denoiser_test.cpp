@@ -13,7 +13,9 @@
 
 #include "core/error.h"
 #include "raytrace/image_io.h"
+#include "raytrace/render.h"
 #include "raytrace/sampler.h"
+#include "tests/raytrace/test_scenes.h"
 
 namespace ph::raytrace {
 namespace {
@@ -103,6 +105,46 @@ TEST(Denoiser, RemovesNoiseOnAFlatSurface) {
     // pixel: a factor of 50 (30 from the regression) is a loose bound of both.
     EXPECT_LT(after, before / (halves ? 30 : 50)) << before << " -> " << after;
   }
+}
+
+TEST(Denoiser, AFewSamplesTakeTheirVarianceFromTheNeighbourhood) {
+  // Two samples a pixel that happened to agree: each pixel's own variance is 0, though the
+  // pixels scatter by 0.1. Read as noiseless, the luminance stops every tap; the variance of
+  // the 7×7 neighbourhood lets the passes average.
+  Synthetic s = Make([](int, int) { return Color(0.6f); },
+                     [](int, int) { return Color(0.8f, 0.7f, 0.5f); }, kUp, 0.1f);
+  for (size_t i = 0; i < s.film.beauty.size(); ++i) {
+    s.film.variance[i] = Color(0);
+    s.film.sample_count[i] = 2;
+  }
+  DenoiseOptions own;
+  own.spatial_variance_below_spp = 0;
+  const double before = Mse(s.film.beauty, s.truth);
+  const double with_own = Mse(Denoise(s.film, own), s.truth);
+  const double spatial = Mse(Denoise(s.film), s.truth);
+  EXPECT_GT(with_own, before / 2) << before << " -> " << with_own;
+  EXPECT_LT(spatial, before / 50) << before << " -> " << spatial;
+  // From 8 samples on the pixel's own variance stands.
+  for (float& n : s.film.sample_count)
+    n = 8;
+  const auto eight = Denoise(s.film);
+  EXPECT_GT(Mse(eight, s.truth), before / 2);
+}
+
+TEST(Denoiser, TheFewSampleOptionsKeepKeyEdges) {
+  // The preview's parameters, on a black key beside a white one at two samples a pixel.
+  Synthetic s = Make([](int x, int) { return Color(x < kSize / 2 ? 0.05f : 0.8f); },
+                     [](int, int) { return Color(1); }, kUp, 0.05f);
+  for (float& n : s.film.sample_count)
+    n = 2;
+  const auto out = Denoise(s.film, FewSampleDenoiseOptions());
+  for (int y = 0; y < kSize; ++y) {
+    for (const int x : {kSize / 2 - 1, kSize / 2}) {
+      const size_t i = s.film.Index(x, y);
+      EXPECT_NEAR(out[i].y, s.truth[i].y, 0.05) << x << ", " << y;
+    }
+  }
+  EXPECT_LT(Mse(out, s.truth), Mse(s.film.beauty, s.truth) / 20);
 }
 
 TEST(Denoiser, KeepsAlbedoEdgesSharp) {
@@ -220,6 +262,67 @@ TEST(Denoiser, SameBytesAtAnyThreadCountAndNoNaN) {
     EXPECT_EQ(std::memcmp(b.data(), again.data(), b.size() * sizeof(Color)), 0);
     for (const Color& c : a)
       ASSERT_TRUE(IsFinite(c));
+  }
+}
+
+// The path of the film preset's adaptive renders (16..64 spp, target 0.05, shutter open,
+// regression denoiser) on two threads with tiles that do not divide the image, a crop, and
+// the denoiser on the renderer's film: under the CI's ASan + UBSan build this checks the
+// adaptive passes' and the denoiser's indexing; everywhere, that the bytes do not depend on
+// the thread count and that nothing non-finite comes out.
+TEST(Denoiser, AnAdaptiveBlurredCroppedRenderDenoisesTheSameAtAnyThreadCount) {
+  Scene scene;
+  testing::BuildDenoiseScene(&scene);
+  scene.Commit();
+  const Camera camera(testing::DenoiseSceneCamera(), 80, 60);
+  RenderOptions o;
+  o.width = 37;
+  o.height = 29;
+  o.crop_x = 21;
+  o.crop_y = 17;
+  o.spp = 64;
+  o.tile_px = 7;
+  o.path.max_depth = 4;
+  o.adaptive.enabled = true;
+  o.adaptive.min_spp = 16;
+  o.adaptive.target_relative_error = 0.05f;
+  o.shutter.enabled = true;
+  std::vector<Color> out[2];
+  for (const int threads : {1, 2}) {
+    o.threads = threads;
+    RenderStats stats;
+    const Film film = Render(scene, camera, o, &stats);
+    EXPECT_GT(stats.passes, 1);
+    EXPECT_GT(stats.mean_spp, 16);
+    EXPECT_LT(stats.mean_spp, 64);
+    DenoiseOptions d;
+    d.threads = threads;
+    out[threads - 1] = Denoise(film, d);
+    ASSERT_EQ(out[threads - 1].size(), film.beauty.size());
+    for (const Color& c : out[threads - 1])
+      ASSERT_TRUE(IsFinite(c));
+  }
+  EXPECT_EQ(std::memcmp(out[0].data(), out[1].data(), out[0].size() * sizeof(Color)), 0);
+  // The crop's pixels are those of the whole image.
+  RenderOptions whole = o;
+  whole.width = 80;
+  whole.height = 60;
+  whole.crop_x = whole.crop_y = 0;
+  whole.adaptive.enabled = false;
+  whole.spp = 4;
+  RenderOptions part = whole;
+  part.width = o.width;
+  part.height = o.height;
+  part.crop_x = o.crop_x;
+  part.crop_y = o.crop_y;
+  const Film a = Render(scene, camera, whole), b = Render(scene, camera, part);
+  for (int y = 0; y < part.height; ++y) {
+    for (int x = 0; x < part.width; ++x) {
+      ASSERT_EQ(std::memcmp(&a.beauty[a.Index(x + part.crop_x, y + part.crop_y)],
+                            &b.beauty[b.Index(x, y)], sizeof(Color)),
+                0)
+          << x << ", " << y;
+    }
   }
 }
 
