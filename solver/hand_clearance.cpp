@@ -164,6 +164,37 @@ double HandClearance::Floor(double x, double z, double r, const PlayedKeys& play
   return floor;
 }
 
+unsigned HandClearance::Fingers(ClearancePart part) {
+  const int index = static_cast<int>(part);
+  return index < kNumFingers ? 1u << index : (1u << kNumFingers) - 1;
+}
+
+Eigen::Vector2d HandClearance::FloorSlope(double x, double z, double r, const PlayedKeys& played,
+                                          ClearancePart part) const {
+  constexpr double h = 0.0005;
+  const unsigned fingers = Fingers(part);
+  Eigen::Vector2d slope;
+  for (int axis = 0; axis < 2; ++axis) {
+    const double dx = axis == 0 ? h : 0, dz = axis == 0 ? 0 : h;
+    const double f0 = Floor(x, z, r, played, fingers);
+    const double fp = Floor(x + dx, z + dz, r, played, fingers);
+    const double fm = Floor(x - dx, z - dz, r, played, fingers);
+    if (std::isfinite(fp) && std::isfinite(fm)) {
+      slope[axis] = (fp - fm) / (2 * h);
+    } else if (std::isfinite(fp) && std::isfinite(f0)) {
+      slope[axis] = (fp - f0) / h;
+    } else if (std::isfinite(fm) && std::isfinite(f0)) {
+      slope[axis] = (f0 - fm) / h;
+    } else {
+      slope[axis] = 0;
+    }
+  }
+  // At a key's edge the floor of a sphere rises like √(r² − h²), steeper without bound: a row
+  // dominated by it would swing the finger sideways onto the next key. At most 45°.
+  const double norm = slope.norm();
+  return norm > 1.0 ? Eigen::Vector2d(slope / norm) : slope;
+}
+
 CapsuleDepth HandClearance::Depth(const ArmData& data, int index, const PlayedKeys& played,
                                   double margin_m) const {
   const ClearanceCapsule& c = capsules_[index];
@@ -178,8 +209,7 @@ CapsuleDepth HandClearance::Depth(const ArmData& data, int index, const PlayedKe
     return out;
   const int n = 1 + static_cast<int>(std::ceil((tail - head).norm() / options_.spacing_m));
   const double black_top = keyboard_.options().black_height_m;
-  const int part = static_cast<int>(c.part);
-  const unsigned fingers = part < kNumFingers ? 1u << part : (1u << kNumFingers) - 1;
+  const unsigned fingers = Fingers(c.part);
   for (int i = 0; i <= n; ++i) {
     const double s = static_cast<double>(i) / n;
     const Eigen::Vector3d p = head + s * (tail - head);
@@ -192,6 +222,7 @@ CapsuleDepth HandClearance::Depth(const ArmData& data, int index, const PlayedKe
     if (depth > out.depth_m) {
       out.depth_m = depth;
       out.p_J = c.head_J + s * (c.tail_J - c.head_J);
+      out.radius_m = r;
     }
   }
   return out;
@@ -275,10 +306,15 @@ bool HandClearance::Clear(const KeyPoseTargets& targets, const PlayedKeys& playe
       if (depth.depth_m > options_.tolerance_m) inside |= std::uint32_t{1} << i;
       const ClearanceCapsule& c = capsules_[i];
       const Eigen::Vector3d p = data.p_KJ[c.joint] + data.R_KJ[c.joint] * depth.p_J;
+      // The floor's slope under the point (central differences; one-sided at the edge of the
+      // floor, where the other side is −inf): lifting a finger by extending it also moves it
+      // back over the black keys, and only the slope says so.
+      const Eigen::Vector2d slope = FloorSlope(p.x(), p.z(), depth.radius_m, played, c.part);
       J.row(rows).setZero();
       for (std::uint32_t bits = c.chain; bits != 0; bits &= bits - 1) {
         const int j = std::countr_zero(bits);
-        J(rows, j) = data.axis_K[j].cross(p - data.p_KJ[j]).y();
+        const Eigen::Vector3d v = data.axis_K[j].cross(p - data.p_KJ[j]);
+        J(rows, j) = v.y() - slope.x() * v.x() - slope.y() * v.z();
       }
       // Inside or on its bound: lift it out or hold it there (a row must not pull it down).
       e[rows++] = std::max(depth.depth_m, 0.0);

@@ -73,6 +73,7 @@ struct ClearanceOptions {
 struct CapsuleDepth {
   double depth_m = -1.0;
   Eigen::Vector3d p_J = Eigen::Vector3d::Zero();
+  double radius_m = 0.0;  // the skin radius there
 };
 
 class HandClearance {
@@ -91,9 +92,11 @@ class HandClearance {
 
   // From q, the least change (the diagonal metric D, rad²-weighted like the IK's method) that
   // keeps every point target and active height bound of `targets` and lifts every capsule
-  // out of the keys not in `played` (an active set of one-row height constraints, each at its
-  // capsule's deepest point, Jacobian as in ComputePointJacobian). Joints with D = 0 stay, and
-  // points and capsules that only such joints move are left out. Returns true and updates q
+  // out of the keys not in `played` (an active set of one-row depth constraints, each at its
+  // capsule's deepest point: the point's height against the floor under it, whose slope in x
+  // and z (a key's edge within the skin radius) enters the row, so that a capsule beside a key
+  // moves away from it as well as up; Jacobian as in ComputePointJacobian). Joints with D = 0 stay,
+  // and points and capsules that only such joints move are left out. Returns true and updates q
   // when every target is within target_tolerance_m and every capsule clear within
   // tolerance_m; leaves q unchanged otherwise, and sets `stuck` (when given) to the capsules
   // still inside then. It gives up when the deepest violation has not shrunk by a tenth in
@@ -108,6 +111,11 @@ class HandClearance {
   // The highest point over (x, z) a sphere of radius r must keep its centre at (m), or −inf;
   // keys whose played bits meet `fingers` do not count.
   double Floor(double x, double z, double r, const PlayedKeys& played, unsigned fingers) const;
+  // Its slope (∂/∂x, ∂/∂z, dimensionless) for the capsules of `part`, 0 where it is flat or −inf.
+  Eigen::Vector2d FloorSlope(double x, double z, double r, const PlayedKeys& played,
+                             ClearancePart part) const;
+  // The played bits a capsule of `part` may enter (its digit's; the palm's and wrist's any).
+  static unsigned Fingers(ClearancePart part);
 
   const ArmModel& model_;
   const Keyboard& keyboard_;

@@ -18,7 +18,11 @@ double KeyTopBelow(const Keyboard& keyboard, double x, double z, double slack_m)
   for (const Key& key : keyboard.keys()) {
     // Only keys near x can lie under x ± slack.
     if (std::abs(key.centre_x - x) > 1.5 * w || key.top_y <= top) continue;
-    if (key.ContainsTop(x, z) || key.ContainsTop(x - slack_m, z) || key.ContainsTop(x + slack_m, z))
+    // And behind the point: a pad just in front of a black key's front end, below its top,
+    // clips the key's corner on its way back (a little finger held there pressed D#5 on its way
+    // to E5, Für Elise corpus, method B, group a).
+    if (key.ContainsTop(x, z) || key.ContainsTop(x - slack_m, z) ||
+        key.ContainsTop(x + slack_m, z) || key.ContainsTop(x, z - slack_m))
       top = key.top_y;
   }
   return top;
@@ -34,6 +38,9 @@ double FloorBelow(const Keyboard& keyboard, double x, double z, double slack_m,
 }
 
 namespace {
+
+// WorstEntry follows each pad between its check points at this step, m.
+constexpr double kSweepStepM = 0.0005;
 
 KeyFrame Between(const Keyboard& keyboard, const KeyFrame& fa, const KeyFrame& fb, double s,
                  double clearance_m, double slack_m, double front_margin_m, double strike_s);
@@ -115,7 +122,10 @@ class PoseSolver {
   IkWorkspace ws_;
   ArmData data_;
   bool in_between_ = false;  // solving an in-between frame
-  Drop drop_ = kKeepAll;     // what the last Solve(frame, q0) let go
+  // The fingers ClearHand may move (bit f for finger f + 1): all at a key frame; in an
+  // in-between frame only those free at both its ends, so that no finger's way to a key bends.
+  unsigned movable_ = (1u << kNumFingers) - 1;
+  Drop drop_ = kKeepAll;  // what the last Solve(frame, q0) let go
 };
 
 std::array<int, kNumFingers> PoseSolver::FreeDropped(KeyFrame* frame) const {
@@ -203,7 +213,7 @@ KeyPose PoseSolver::Solve(const KeyFrame& frame, const JointVector& q0, Drop dro
         Clear(&pinned, free, lower ? std::min(options_.clearance_m, 0.001) : options_.clearance_m,
               lower ? 0.0 : options_.clearance_slack_m, /*height_only=*/true, &pose);
   }
-  if (options_.hand_clearance && !in_between_) {
+  if (options_.hand_clearance && (!in_between_ || movable_ != 0)) {
     PlayedKeys played{};
     MarkPlayed(
         frame, [&](FingerRole role) { return Dropped(drop, role); }, &played);
@@ -248,7 +258,7 @@ void PoseSolver::ClearHand(const KeyPoseTargets& targets, const PlayedKeys& play
     JointVector D = metric_;
     D.head<kWristDeviation + 1>().setZero();
     for (int f = 0; f < kNumFingers; ++f)
-      if (targets.p_KF[f]) D.segment<4>(FingerFirstJoint(f + 1)).setZero();
+      if (targets.p_KF[f] || !(movable_ >> f & 1)) D.segment<4>(FingerFirstJoint(f + 1)).setZero();
     HandClearance::Allowance allowance{};
     const std::vector<ClearanceCapsule>& capsules = clearance_.capsules();
     JointVector q = result->q;
@@ -419,41 +429,56 @@ double PoseSolver::WorstEntry(const KeyFrame& fa, const KeyPose& a, const KeyFra
       }
     }
     for (int f = 0; f < kNumFingers; ++f) {
-      const Eigen::Vector3d p = data_.p_KP[f];
-      const Eigen::Vector3d before = previous[f];
-      previous[f] = p;
-      if (p.y() >= keyboard_.options().black_height_m) continue;
+      const Eigen::Vector3d p_end = data_.p_KP[f];
+      const Eigen::Vector3d p_start = previous[f];
+      previous[f] = p_end;
+      const double black_top = keyboard_.options().black_height_m;
+      if (p_end.y() >= black_top && p_start.y() >= black_top) continue;
       // A pad held on its key in both frames must stay on it in between.
       const FingerTarget& ta = fa.fingers[f];
       if (ta.role != FingerRole::kFree && ta.note == fb.fingers[f].note &&
           ta.p_KF == fb.fingers[f].p_KF) {
-        record((p - ta.p_KF).norm() - options_.hold_tolerance_m, s);
+        record((p_end - ta.p_KF).norm() - options_.hold_tolerance_m, s);
         continue;
       }
       // Entering the key it releases or the one it strikes is the finger's job; a released or
       // waiting pad is above its key, and must not go back into it.
       const int pa = PressedKey(keyboard_, fa.fingers[f]);
       const int pb = PressedKey(keyboard_, fb.fingers[f]);
-      for (const Key& key : keyboard_.keys()) {
-        if (std::abs(key.centre_x - p.x()) > keyboard_.options().white_pitch_m) continue;
-        if (p.y() >= key.top_y || !key.ContainsTop(p.x(), p.z())) continue;
-        // The keys it releases and strikes go no deeper than their pressed targets: the pad
-        // does not sink into the key bed on the way (a curved path in Cartesian space).
-        if (key.pitch == pa || key.pitch == pb) {
-          const double bottom = std::min(key.pitch == pa ? fa.fingers[f].p_KF.y() : INFINITY,
-                                         key.pitch == pb ? fb.fingers[f].p_KF.y() : INFINITY);
-          record(bottom - options_.ik.tolerance_m - p.y(), s);
+      // The pad's way from the previous check point, every kSweepStepM, not only the check
+      // point: a pad passing a black key's front corner is inside it for a millimetre or so,
+      // between two check points (a little finger struck E5 through D#5's corner, pressing
+      // D#5 for 2 ms: Für Elise corpus, method B, group a).
+      const int steps =
+          std::max(1, static_cast<int>(std::ceil((p_end - p_start).norm() / kSweepStepM)));
+      for (int u = 1; u <= steps; ++u) {
+        const double w = static_cast<double>(u) / steps;
+        const Eigen::Vector3d p = p_start + w * (p_end - p_start);
+        const Eigen::Vector3d before =
+            p_start + (static_cast<double>(u - 1) / steps) * (p_end - p_start);
+        const double s_p = s - (1 - w) / (n + 1);
+        if (p.y() >= black_top) continue;
+        for (const Key& key : keyboard_.keys()) {
+          if (std::abs(key.centre_x - p.x()) > keyboard_.options().white_pitch_m) continue;
+          if (p.y() >= key.top_y || !key.ContainsTop(p.x(), p.z())) continue;
+          // The keys it releases and strikes go no deeper than their pressed targets: the pad
+          // does not sink into the key bed on the way (a curved path in Cartesian space).
+          if (key.pitch == pa || key.pitch == pb) {
+            const double bottom = std::min(key.pitch == pa ? fa.fingers[f].p_KF.y() : INFINITY,
+                                           key.pitch == pb ? fb.fingers[f].p_KF.y() : INFINITY);
+            record(bottom - options_.ik.tolerance_m - p.y(), s_p);
+          }
+          if (key.pitch == pa) continue;
+          // The struck key is entered from above: a pad that was beside it and below its top
+          // came in through its side (the front face of a black key), pressing it at once. And,
+          // unless the paper's pre-keying frame sets the approach, within the last strike_s
+          // before its onset: a key pressed earlier sounds early.
+          if (key.pitch == pb &&
+              (before.y() >= key.top_y || key.ContainsTop(before.x(), before.z())) &&
+              (!strike[f] || (1 - s_p) * (fb.time_s - fa.time_s) <= options_.strike_s))
+            continue;
+          record(key.top_y - p.y(), s_p);
         }
-        if (key.pitch == pa) continue;
-        // The struck key is entered from above: a pad that was beside it and below its top
-        // came in through its side (the front face of a black key), pressing it at once. And,
-        // unless the paper's pre-keying frame sets the approach, within the last strike_s
-        // before its onset: a key pressed earlier sounds early.
-        if (key.pitch == pb &&
-            (before.y() >= key.top_y || key.ContainsTop(before.x(), before.z())) &&
-            (!strike[f] || (1 - s) * (fb.time_s - fa.time_s) <= options_.strike_s))
-          continue;
-        record(key.top_y - p.y(), s);
       }
     }
   }
@@ -515,8 +540,14 @@ void PoseSolver::Refine(const KeyFrame& fa, const KeyPose& a, const KeyFrame& fb
   KeyFrame mid = Between(keyboard_, fa, fb, s, options_.clearance_m, options_.clearance_slack_m,
                          options_.front_margin_m, options_.strike_s);
   in_between_ = true;
+  movable_ = 0;
+  if (options_.hand_clearance)
+    for (int f = 0; f < kNumFingers; ++f)
+      if (fa.fingers[f].role == FingerRole::kFree && fb.fingers[f].role == FingerRole::kFree)
+        movable_ |= 1u << f;
   KeyPose pose = Solve(mid, JointVector((1 - s) * a.q + s * b.q));
   in_between_ = false;
+  movable_ = (1u << kNumFingers) - 1;
   FreeDropped(&mid);
   Refine(fa, a, mid, pose, depth + 1, frames, poses);
   Accept(pose);

@@ -58,13 +58,14 @@ struct KeyPoseOptions {
   // (a finger may enter only the key it plays); where a capsule cannot be lifted it may stay as
   // deep as it was and the others are lifted. The arm, the palm and the playing fingers keep the
   // pads' solution: moving them bent the striking pads' paths between the poses and keys went
-  // down early; the in-between frames are not moved for it either (a partial lift there did
-  // the same). Where the interpolation takes a capsule clear at both ends more than
-  // interval_slack_m into a key, an in-between frame is inserted (solved like the others, it
-  // shortens the interpolated stretch). KeyPose::clearance_depth_m is what is left.
-  // Off by default: with it, methods A–C keep solver_motion_library_test's bounds, but D (the
-  // prior with weights) gets 3 false presses in Für Elise (free fingers swept through a black
-  // key's corner between two key poses 3 ms apart), over its bound of 2.
+  // down early. In an in-between frame only the fingers free at both its ends are moved (one
+  // free at one end only may be on its way to a strike). Where the interpolation takes a
+  // capsule clear at both ends more than interval_slack_m into a key, an in-between frame is
+  // inserted (solved like the others, it shortens the interpolated stretch).
+  // KeyPose::clearance_depth_m is what is left.
+  // Off by default: with it, the library's patterns (solver_motion_library_test, all four
+  // methods, both groups) keep their bounds, but 8 of the corpus cases of that test do not
+  // (Für Elise A, B, C, D and Mozart's sonata facile C, D: F1, false presses, onsets).
   bool hand_clearance = false;
   ClearanceOptions clearance;
 };
@@ -84,7 +85,8 @@ struct KeyPose {
 };
 
 // The highest key top under the point (x, z) of K, within `slack_m` sideways (key gaps are
-// 1 mm), or −inf when no key is there. m.
+// 1 mm) or behind it (toward the hinge: a black key's front end), or −inf when no key is
+// there. m.
 double KeyTopBelow(const Keyboard& keyboard, double x, double z, double slack_m = 0.002);
 
 // What a pad at (x, z) of K must stay above: KeyTopBelow, and in front of the keys (0 < z ≤

@@ -147,6 +147,11 @@ TEST(HandClearance, ClearLiftsTheHandAndKeepsThePressingPad) {
   std::uint32_t stuck = 0;
   HandClearance::Allowance allowance{};
   bool cleared = clearance.Clear(targets, played, D, 1e-5, &q, nullptr, &allowance, &stuck);
+  // The free fingers beside the black keys come out at the first try: the rows carry the
+  // floor's slope, so extending a finger (which also moves it back over the black keys) is
+  // not mistaken for lifting it.
+  EXPECT_TRUE(cleared);
+  EXPECT_EQ(stuck, 0u);
   if (!cleared) {
     for (int i = 0; i < 22; ++i)
       if (stuck >> i & 1) allowance[i] = std::max(0.0, before[i]) + 1e-4;

@@ -247,6 +247,43 @@ TEST(KeyPosesTest, FloorReachesInFrontOfTheKeys) {
   EXPECT_EQ(FloorBelow(kb, kb.key(61).centre_x, -0.08, 0.0, 0.03), kb.key(61).top_y);  // C#4
 }
 
+// Just in front of a black key's front end the floor is that key's top: a pad held there at
+// the white tops' height clips the key's corner as it moves back (the corpus Für Elise, method
+// B group a: the little finger pressed D#5 for 2 ms on its way to E5, a 144 ms early onset).
+TEST(KeyPosesTest, FloorInFrontOfABlackKeyIsItsTop) {
+  const Keyboard& kb = DefaultKeyboard();
+  const Key& ds5 = kb.key(75);
+  const double front = ds5.front_z;  // its front end, −55 mm
+  EXPECT_EQ(KeyTopBelow(kb, ds5.centre_x, front + 0.002, 0.008), ds5.top_y);
+  EXPECT_EQ(KeyTopBelow(kb, ds5.centre_x, front - 0.01, 0.008), ds5.top_y);  // on it
+  // Farther in front than the slack: the white key's top.
+  EXPECT_EQ(KeyTopBelow(kb, ds5.centre_x, front + 0.009, 0.008), 0.0);
+  // With no slack, only the key under the point (the white key's front part, past the gap).
+  EXPECT_EQ(KeyTopBelow(kb, ds5.centre_x, front + 0.002, 0.0), 0.0);
+}
+
+// A key struck again by another finger (2 then 1 on A4): the finger that let it go does not
+// wait over it while the other comes down on it (two pads at one point made the IK jump).
+TEST(KeyFramesTest, AFingerThatLetAKeyGoMakesWayForTheNextOnIt) {
+  scores::Performance p;
+  p.notes = {MakeNote(69, 0.0, 0.2, 2), MakeNote(69, 0.25, 0.5, 1)};
+  const std::vector<KeyFrame> frames =
+      PlanKeyFrames(p, Hand::kRight, DefaultKeyboard(), KeyFrameOptions{});
+  // Finger 2 lets go at 0.2 and would wait over A4 at 0.23, when 1 is on its way down (pre-keying
+  // from 0.225, half way between the release and the onset).
+  EXPECT_EQ(At(frames, 0.225, 1).role, FingerRole::kPreKeying);
+  EXPECT_EQ(At(frames, 0.23, 1).role, FingerRole::kPreKeying);
+  EXPECT_EQ(At(frames, 0.23, 2).role, FingerRole::kFree);
+  for (const KeyFrame& f : frames)
+    for (const FingerTarget& a : f.fingers)
+      for (const FingerTarget& b : f.fingers)
+        if (&a != &b && a.role == FingerRole::kReleased) {
+          EXPECT_FALSE(b.role != FingerRole::kFree && b.pitch == a.pitch) << f.time_s;
+        }
+  // A release with nothing else on the key still lifts the finger over it.
+  EXPECT_EQ(At(frames, 0.53, 1).role, FingerRole::kReleased);
+}
+
 // One finger plays C4, E4, G4 legato (group a: no pre-keying): it travels over D4 and F4, and
 // every key goes down within a millisecond of its onset.
 TEST(MotionMetricsTest, OneFingerLegatoLineTravelsAboveTheKeys) {
