@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <string>
 
 #include "scores/reader.h"
@@ -23,6 +24,23 @@ struct PatternCase {
   bool hand_clearance = false;  // KeyPoseOptions::hand_clearance
 };
 
+// The score's notes, fingered where the score is silent, played by both arms with the method and
+// key-frame group, and measured against the notes.
+MotionMetrics PlayScore(const std::filesystem::path& path, IkMethod method, bool pre_keying,
+                        bool hand_clearance) {
+  scores::Performance p = scores::ReadPerformance(path);
+  AssignFingering(p);
+  const ArmModel left(PlacedArmOptions({}, Side::kLeft, p.notes, DefaultKeyboard()), Side::kLeft);
+  const ArmModel right(PlacedArmOptions({}, Side::kRight, p.notes, DefaultKeyboard()),
+                       Side::kRight);
+  MotionOptions o;
+  o.key_poses.ik.method = method;
+  o.key_frames.pre_keying = pre_keying;
+  o.key_poses.hand_clearance = hand_clearance;
+  const BuiltMotion built = BuildMotion(p, left, right, DefaultKeyboard(), o);
+  return ComputeMotionMetrics(built.motion, p.notes, left, right, DefaultKeyboard());
+}
+
 // "fur_elise_Cb": the score, the paper's method letter and key-frame group.
 std::string PatternName(const ::testing::TestParamInfo<PatternCase>& info) {
   std::string score = info.param.score;
@@ -36,19 +54,8 @@ class LibraryMotionTest : public ::testing::TestWithParam<PatternCase> {};
 
 TEST_P(LibraryMotionTest, PlaysTheNotes) {
   const PatternCase c = GetParam();
-  scores::Performance p =
-      scores::ReadPerformance(testing::SourceDir() / "scores/library" / c.score);
-  AssignFingering(p);
-  const ArmModel left(PlacedArmOptions({}, Side::kLeft, p.notes, DefaultKeyboard()), Side::kLeft);
-  const ArmModel right(PlacedArmOptions({}, Side::kRight, p.notes, DefaultKeyboard()),
-                       Side::kRight);
-  MotionOptions o;
-  o.key_poses.ik.method = c.method;
-  o.key_frames.pre_keying = c.pre_keying;
-  o.key_poses.hand_clearance = c.hand_clearance;
-  const BuiltMotion built = BuildMotion(p, left, right, DefaultKeyboard(), o);
-  const MotionMetrics m =
-      ComputeMotionMetrics(built.motion, p.notes, left, right, DefaultKeyboard());
+  const MotionMetrics m = PlayScore(testing::SourceDir() / "scores/library" / c.score, c.method,
+                                    c.pre_keying, c.hand_clearance);
   std::printf(
       "%s %s%c: F1 %.4f (P %.4f R %.4f) onset max %.3f ms missed %d false %ld "
       "limits %ld E mean %.2f unreachable %d/%d\n",
@@ -146,19 +153,8 @@ class CorpusMotionTest : public ::testing::TestWithParam<CorpusCase> {};
 TEST_P(CorpusMotionTest, PlaysTheNotes) {
   PH_REQUIRE_CORPUS();
   const CorpusCase c = GetParam();
-  scores::Performance p = scores::ReadPerformance(testing::CorpusDir() / c.path);
-  AssignFingering(p);
-  const ArmModel left(PlacedArmOptions({}, Side::kLeft, p.notes, DefaultKeyboard()), Side::kLeft);
-  const ArmModel right(PlacedArmOptions({}, Side::kRight, p.notes, DefaultKeyboard()),
-                       Side::kRight);
-  MotionOptions o;
-  o.key_poses.ik.method = c.method;
-  o.key_frames.pre_keying = c.pre_keying;
   // The pads' bounds alone, as LibraryMotionTest's patterns without _clear.
-  o.key_poses.hand_clearance = false;
-  const BuiltMotion built = BuildMotion(p, left, right, DefaultKeyboard(), o);
-  const MotionMetrics m =
-      ComputeMotionMetrics(built.motion, p.notes, left, right, DefaultKeyboard());
+  const MotionMetrics m = PlayScore(testing::CorpusDir() / c.path, c.method, c.pre_keying, false);
   std::printf("%s %s%c: F1 %.4f onset max %.3f ms false %ld\n", c.path, ToString(c.method).c_str(),
               c.pre_keying ? 'b' : 'a', m.f1, 1e3 * m.max_abs_onset_error_s, m.false_presses);
   EXPECT_EQ(m.limit_violations, 0);
