@@ -5,7 +5,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -13,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "tests/apps/run_program.h"
 #include "tests/test_util.h"
 
 namespace ph {
@@ -22,12 +22,8 @@ namespace fs = std::filesystem;
 
 const char* const kPatterns[] = {"Aa", "Ab", "Ba", "Bb", "Ca", "Cb", "Da", "Db"};
 
-int RunShell(const std::string& command, const fs::path& log) {
-  return std::system((command + " > " + log.string() + " 2>&1").c_str());
-}
-int RunProgram(const std::string& args, const fs::path& log) {
-  return RunShell(std::string(PH_PIANOHANDS) + " " + args, log);
-}
+using testing::RunProgram;
+using testing::RunShell;
 
 fs::path Score() {
   return testing::SourceDir() / "scores/library/c_major_scale.musicxml";

@@ -5,7 +5,6 @@
 #include <nlohmann/json.hpp>
 
 #include <cmath>
-#include <cstdlib>
 #include <filesystem>
 #include <string>
 
@@ -13,6 +12,7 @@
 #include "solver/fingering.h"
 #include "solver/motion_builder.h"
 #include "solver/motion_metrics.h"
+#include "tests/apps/run_program.h"
 #include "tests/test_util.h"
 
 namespace ph {
@@ -20,10 +20,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-int RunProgram(const std::string& args, const fs::path& log) {
-  return std::system(
-      (std::string(PH_PIANOHANDS) + " " + args + " > " + log.string() + " 2>&1").c_str());
-}
+using testing::RunProgram;
 
 TEST(MotionMetricsCommandTest, FileMetricsEqualTheInMemoryOnes) {
   const fs::path dir = fs::path(::testing::TempDir()) / "motion_metrics_command";

@@ -4,11 +4,11 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <string>
 
+#include "tests/apps/run_program.h"
 #include "tests/test_util.h"
 
 namespace ph {
@@ -16,10 +16,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-int RunProgram(const std::string& args, const fs::path& log) {
-  return std::system(
-      (std::string(PH_PIANOHANDS) + " " + args + " > " + log.string() + " 2>&1").c_str());
-}
+using testing::RunProgram;
 
 fs::path Score() {
   return testing::SourceDir() / "scores/library/c_major_scale.musicxml";
