@@ -45,17 +45,6 @@ class ImageTexture final : public Texture {
   std::vector<Color> rgb_;
 };
 
-float Fbm(Vec3 p, int octaves) {
-  float sum = 0, amp = 0.5f, norm = 0;
-  for (int i = 0; i < octaves; ++i) {
-    sum += amp * ValueNoise(p);
-    norm += amp;
-    amp *= 0.5f;
-    p *= 2.03f;
-  }
-  return sum / norm;
-}
-
 class NoiseTexture final : public Texture {
  public:
   NoiseTexture(const Color& a, const Color& b, float freq, int octaves)
@@ -91,11 +80,6 @@ class WoodTexture final : public Texture {
   Vec3 c_;
   float spacing_;
 };
-
-float Smoothstep(float e0, float e1, float x) {
-  const float t = std::clamp((x - e0) / (e1 - e0), 0.0f, 1.0f);
-  return t * t * (3 - 2 * t);
-}
 
 class SkinTexture final : public Texture {
  public:
@@ -169,6 +153,22 @@ float ValueNoise(const Vec3& p) {
   const float y0 = (1 - ty) * c[0][0] + ty * c[0][1];
   const float y1 = (1 - ty) * c[1][0] + ty * c[1][1];
   return (1 - tz) * y0 + tz * y1;
+}
+
+float Fbm(Vec3 p, int octaves) {
+  float sum = 0, amp = 0.5f, norm = 0;
+  for (int i = 0; i < octaves; ++i) {
+    sum += amp * ValueNoise(p);
+    norm += amp;
+    amp *= 0.5f;
+    p *= 2.03f;
+  }
+  return sum / norm;
+}
+
+float Smoothstep(float e0, float e1, float x) {
+  const float t = std::clamp((x - e0) / (e1 - e0), 0.0f, 1.0f);
+  return t * t * (3 - 2 * t);
 }
 
 std::shared_ptr<const Texture> MakeConstantTexture(const Color& c) {

@@ -57,5 +57,9 @@ std::shared_ptr<const Texture> MakeNailTexture(const Color& bed, const Color& fr
 
 // Smooth 3-D value noise in [0, 1], deterministic.
 float ValueNoise(const Vec3& p);
+// Fractal sum of ValueNoise over octaves (each twice the frequency, half the weight), in [0, 1].
+float Fbm(Vec3 p, int octaves);
+// 0 below e0, 1 above e1, the cubic 3t² − 2t³ between (e0 < e1).
+float Smoothstep(float e0, float e1, float x);
 
 }  // namespace ph::raytrace

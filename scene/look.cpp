@@ -14,23 +14,6 @@ bool InUnit(float v) {
   return v >= 0 && v <= 1;
 }
 
-float Smoothstep(float e0, float e1, float x) {
-  const float t = std::clamp((x - e0) / (e1 - e0), 0.0f, 1.0f);
-  return t * t * (3 - 2 * t);
-}
-
-// Fractal value noise in [0, 1] (raytrace::ValueNoise summed over octaves).
-float Fbm(raytrace::Vec3 p, int octaves) {
-  float sum = 0, amp = 0.5f, norm = 0;
-  for (int i = 0; i < octaves; ++i) {
-    sum += amp * raytrace::ValueNoise(p);
-    norm += amp;
-    amp *= 0.5f;
-    p *= 2.03f;
-  }
-  return sum / norm;
-}
-
 }  // namespace
 
 using raytrace::MaterialKind;
@@ -57,7 +40,7 @@ std::vector<raytrace::Vec2> SkinDetailCoordinates(const BodyMesh& rest,
   for (size_t i = 0; i < uv.size(); ++i) {
     const Vec3& p = rest.positions[i];
     const Vec3& n = rest.normals[i];
-    const float back = Smoothstep(-0.3f, 0.5f, n.y);
+    const float back = raytrace::Smoothstep(-0.3f, 0.5f, n.y);
     float flush = 0;
     for (const Vec3& k : knuckles)
       flush =
@@ -65,9 +48,10 @@ std::vector<raytrace::Vec2> SkinDetailCoordinates(const BodyMesh& rest,
     for (const Vec3& k : tips)
       flush = std::max(flush, std::exp(-t2 * raytrace::LengthSquared(p - k)));
     // Fractal value noise stays mostly within 0.5 ± 0.15: stretched so that blotches show.
-    const float noise = Smoothstep(0.35f, 0.65f, Fbm(p * t.frequency_per_m, t.octaves));
+    const float noise =
+        raytrace::Smoothstep(0.35f, 0.65f, raytrace::Fbm(p * t.frequency_per_m, t.octaves));
     uv[i].x = std::clamp(flush + t.mottle * noise, 0.0f, 1.0f);
-    uv[i].y = t.palm * Smoothstep(0.0f, 0.7f, -n.y);
+    uv[i].y = t.palm * raytrace::Smoothstep(0.0f, 0.7f, -n.y);
   }
   return uv;
 }
