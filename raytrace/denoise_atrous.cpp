@@ -50,7 +50,6 @@ void EstimateVarianceSpatially(const Film& film, const std::vector<Guide>& guide
                                const DenoiseOptions& o, int threads, Demodulated* d) {
   if (below_spp <= 1 || film.sample_count.size() != guide.size()) return;
   const int w = film.width, h = film.height;
-  const std::vector<float> own = d->var;
   std::vector<float> lum(guide.size());
   for (size_t i = 0; i < lum.size(); ++i)
     lum[i] = Luminance(d->c[i]);
@@ -74,8 +73,9 @@ void EstimateVarianceSpatially(const Film& film, const std::vector<Guide>& guide
         }
       }
       // The centre counts, so sw ≥ 1. A lone pixel keeps its own estimate.
+      if (sw <= 1.5) continue;
       const double mean = s1 / sw;
-      d->var[p] = sw > 1.5 ? static_cast<float>(std::max(0.0, s2 / sw - mean * mean)) : own[p];
+      d->var[p] = static_cast<float>(std::max(0.0, s2 / sw - mean * mean));
     }
   });
 }
