@@ -7,6 +7,14 @@
 //        raytrace_denoise_benchmark --denoise-exr FRAME.exr SPP OUT (a frame's raw beauty and
 //        AOVs denoised by the à-trous passes with the default options and no spatial variance
 //        and with FewSampleDenoiseOptions, as OUT_before/after.png, and the CPU time of each)
+// Diagnostics (environment): PH_BY_MATERIAL=1 splits each relMSE by material and gives the
+// share of the pixels beside a change of material ("edge"); PH_STAGES=1 measures the
+// denoiser's stages alone and the half buffers' statistics, PH_HI_ALBEDO=1 with it the
+// denoiser on 1024-spp AOVs (the most that prefiltering the features could give);
+// PH_HALVES=independent renders the raw runs as two independently seeded films of half the
+// samples, whose means are the half buffers; PH_ADAPTIVE="min_spp target max_spp" replaces
+// the adaptive runs' allocation; PH_DN and PH_REG (see Tuned) the denoiser's options.
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -132,6 +140,26 @@ void Report(const char* name, const std::vector<Color>& img, const std::vector<C
     }
     for (const double b : by)
       std::printf(" %.2e", b / (3 * img.size()));
+    // Pixels whose 3×3 neighbourhood holds another material: silhouettes and contacts.
+    double edge = 0;
+    for (int y = 0; y < s.height; ++y) {
+      for (int x = 0; x < s.width; ++x) {
+        const size_t i = static_cast<size_t>(y) * s.width + x;
+        bool beside = false;
+        for (int dy = -1; dy <= 1; ++dy) {
+          for (int dx = -1; dx <= 1; ++dx) {
+            const int qx = std::clamp(x + dx, 0, s.width - 1);
+            const int qy = std::clamp(y + dy, 0, s.height - 1);
+            beside |= g_material[static_cast<size_t>(qy) * s.width + qx] != g_material[i];
+          }
+        }
+        for (int c = 0; beside && c < 3; ++c) {
+          const double d = img[i][c] - ref[i][c];
+          edge += d * d / (ref[i][c] * ref[i][c] + 0.01);
+        }
+      }
+    }
+    std::printf(" edge %.2e", edge / (3 * img.size()));
   }
   std::printf("\n");
   std::fflush(stdout);
@@ -158,6 +186,22 @@ DenoiseOptions Tuned() {
 void Stages(const Film& film, const std::vector<Color>& ref, const Setup& s) {
   DenoiseOptions o = Tuned();
   const auto guide = denoise::MakeGuides(film);
+  // The half buffers against the variance AOV (summed over pixels and channels): halves of
+  // independent samples give E[(A − B)²/4] = the variance of the beauty, and the beauty's
+  // error against the reference says how much of the variance is left.
+  double half_diff = 0, var = 0, err = 0;
+  for (size_t i = 0; i < ref.size(); ++i) {
+    for (int c = 0; c < 3; ++c) {
+      const double d = film.beauty_even[i][c] - film.beauty_odd[i][c];
+      const double e = film.beauty[i][c] - ref[i][c];
+      half_diff += d * d / 4;
+      var += film.variance[i][c];
+      err += e * e;
+    }
+  }
+  std::printf(
+      "  halves: sum (A-B)^2/4 / sum variance %.3f, sum (beauty-ref)^2 / sum variance %.3f\n",
+      half_diff / var, err / var);
   DenoiseOptions full = o;
   full.regression = false;
   Report("  stage: a-trous on the full beauty", Denoise(film, full), ref, s, 0, 0);
@@ -189,6 +233,7 @@ void Stages(const Film& film, const std::vector<Color>& ref, const Setup& s) {
     f.normal = hi.normal;
     f.depth = hi.depth;
     f.coverage = hi.coverage;
+    Report("  stage: denoised with 1024-spp AOVs", Denoise(f, o), ref, s, 0, 0);
     auto out = Denoise(film, o);
     const auto g_lo = denoise::MakeGuides(film), g_hi = denoise::MakeGuides(f);
     for (size_t i = 0; i < out.size(); ++i)
@@ -202,6 +247,32 @@ void WritePreview(const Setup& s, const std::string& name, const std::vector<Col
   WritePng((s.out / (name + ".png")).string(), s.width, s.height,
            display.Apply(img, s.width, s.height));
   WriteRgbExr((s.out / (name + ".exr")).string(), s.width, s.height, img);
+}
+
+// Two films of spp / 2 samples with independent seeds as one of spp whose half buffers are
+// their beauties: halves that are independent, which the even and odd samples of one
+// Owen-scrambled sequence are not (consecutive samples are stratified against each other).
+Film RenderIndependentHalves(const Scene& scene, const Camera& camera, const Setup& s, int spp,
+                             RenderStats* stats) {
+  RenderOptions oa = Options(s, std::max(1, spp / 2)), ob = oa;
+  ob.seed = oa.seed + 1;
+  const Film a = Render(scene, camera, oa, stats), b = Render(scene, camera, ob, stats);
+  Film film = a;
+  for (size_t i = 0; i < film.beauty.size(); ++i) {
+    film.beauty[i] = 0.5f * (a.beauty[i] + b.beauty[i]);
+    film.beauty_even[i] = a.beauty[i];
+    film.beauty_odd[i] = b.beauty[i];
+    film.variance[i] = 0.25f * (a.variance[i] + b.variance[i]);
+    film.albedo[i] = 0.5f * (a.albedo[i] + b.albedo[i]);
+    const Vec3 n = a.normal[i] + b.normal[i];
+    film.normal[i] = LengthSquared(n) > 0 ? Normalize(n) : Vec3(0);
+    const float ca = a.coverage[i], cb = b.coverage[i];
+    film.depth[i] = ca + cb > 0 ? (ca * a.depth[i] + cb * b.depth[i]) / (ca + cb) : 0.0f;
+    film.coverage[i] = 0.5f * (ca + cb);
+    film.sample_count[i] = a.sample_count[i] + b.sample_count[i];
+  }
+  stats->mean_spp = 2 * std::max(1, spp / 2);
+  return film;
 }
 
 // The denoiser alone on a full-HD film: wall time, and CPU time (the machine may be shared).
@@ -364,7 +435,10 @@ int Main(int argc, char** argv) {
   for (const int spp : s.quick ? std::vector<int>{64} : std::vector<int>{16, 64, 256, 1024}) {
     RenderStats st;
     const std::clock_t cpu = std::clock();
-    Film film = Render(scene, camera, Options(s, spp), &st);
+    const char* halves = std::getenv("PH_HALVES");
+    Film film = halves && std::string(halves) == "independent"
+                    ? RenderIndependentHalves(scene, camera, s, spp, &st)
+                    : Render(scene, camera, Options(s, spp), &st);
     const double render_cpu = CpuSeconds(cpu);
     g_material = film.material_id;
     Report(("raw " + std::to_string(spp) + " spp").c_str(), film.beauty, ref, s, render_cpu,
@@ -382,6 +456,9 @@ int Main(int argc, char** argv) {
     o.adaptive.enabled = true;
     o.adaptive.min_spp = 16;
     o.adaptive.target_relative_error = target;
+    if (const char* e = std::getenv("PH_ADAPTIVE")) {
+      std::sscanf(e, "%d %f %d", &o.adaptive.min_spp, &o.adaptive.target_relative_error, &o.spp);
+    }
     RenderStats st;
     const std::clock_t cpu = std::clock();
     Film film = Render(scene, camera, o, &st);
