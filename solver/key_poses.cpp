@@ -83,8 +83,9 @@ class PoseSolver {
   KeyPose Solve(const KeyFrame& frame, const JointVector& q0, Drop drop);
   // SolveKeyPose from q0, and from q_b when q0 does not reach; guarded: a non-finite pose
   // (an IK defect, fixed, once seen with method B) is reported as unreachable at the start
-  // pose instead of poisoning the following frames.
-  IkResult Ik(const KeyPoseTargets& targets, const JointVector& q0);
+  // pose instead of poisoning the following frames. `restart` false: q0 only (the clearance
+  // passes, whose fallback is the height-only bound from the free solution).
+  IkResult Ik(const KeyPoseTargets& targets, const JointVector& q0, bool restart = true);
   // The clearance active set from `result` (solved for `targets`): pin every free pad lower
   // than clearance_m over the keys within slack_m at its (x, z) at that height, or with
   // `height_only` bound its height alone (KeyPoseTargets::y_KF_min, x and z free), and
@@ -305,13 +306,17 @@ IkResult PoseSolver::Clear(KeyPoseTargets* targets_io, IkResult result, double c
       added = true;
     }
     if (!added) break;
-    result = Ik(targets, result.q);
+    // From here only: a pin out of reach from the free solution falls back to the height-only
+    // bound (Solve), not to a solve from q_b, which reaches it in another arm configuration
+    // (1.8 rad away for an 11 mm descent; the interpolation to it pressed F4 60 ms early:
+    // Mozart's sonata facile at 128.64 s, method A, group b).
+    result = Ik(targets, result.q, /*restart=*/false);
     pose->iterations += result.iterations;
   }
   return result;
 }
 
-IkResult PoseSolver::Ik(const KeyPoseTargets& targets, const JointVector& q0) {
+IkResult PoseSolver::Ik(const KeyPoseTargets& targets, const JointVector& q0, bool restart) {
   IkOptions ik = options_.ik;
   if (in_between_) {
     // An in-between frame corrects the interpolated pose it starts from as little as it can
@@ -326,7 +331,7 @@ IkResult PoseSolver::Ik(const KeyPoseTargets& targets, const JointVector& q0) {
   // holding the arm in a worse configuration) short of a pose that is in reach; the rest pose
   // q_b is a second start before a frame is called out of reach.
   // Not for an in-between frame, which must stay continuous with the poses around it.
-  if (result.status == IkStatus::kUnreachable && q0 != model_.q_b() && !in_between_) {
+  if (result.status == IkStatus::kUnreachable && q0 != model_.q_b() && !in_between_ && restart) {
     const IkResult rest = SolveKeyPose(model_, targets, model_.q_b(), ik, &ws_);
     if (rest.status == IkStatus::kConverged && rest.q.allFinite()) {
       const int iterations = result.iterations;
@@ -416,9 +421,27 @@ double PoseSolver::WorstEntry(const KeyFrame& fa, const KeyPose& a, const KeyFra
     strike[f] = tb.role == FingerRole::kKeying &&
                 !(ta.role == FingerRole::kPreKeying && ta.note == tb.note);
   }
+  // The keys fb strikes must not be at their bottom yet at the pose data_ holds (fraction s): a
+  // joint-space path slows into its end pose, and the pad crept down the key's last 0.05 mm
+  // over 2 ms (Für Elise, C5 at 20.45 s, method A, group b): the key sounded early.
+  const double span = fb.time_s - fa.time_s;
+  bool strikes = false;
+  auto early_bottom = [&](double s) {
+    for (int f = 0; f < kNumFingers; ++f) {
+      const FingerTarget& tb = fb.fingers[f];
+      if (tb.role != FingerRole::kKeying || !Keyboard::HasKey(tb.pitch)) continue;
+      const Key& key = keyboard_.key(tb.pitch);
+      const double dip = key.top_y - tb.p_KF.y();
+      const double excess = KeyDepression(key, data_.p_KP[f]) - options_.bottom_fraction;
+      strikes = true;
+      // As a depth (m), so that it competes with the entries.
+      if (dip > 0 && excess >= 0) record((excess + 1e-3) * dip, s);
+    }
+  };
   for (int i = 1; i <= n; ++i) {
     const double s = static_cast<double>(i) / (n + 1);
     ForwardKinematics(model_, (1 - s) * a.q + s * b.q, &data_);
+    if ((1 - s) * span > options_.onset_tolerance_s) early_bottom(s);
     for (int c = 0; c < capsules; ++c) {
       if (!(guarded >> c & 1)) continue;
       const double depth =
@@ -482,6 +505,12 @@ double PoseSolver::WorstEntry(const KeyFrame& fa, const KeyPose& a, const KeyFra
       }
     }
   }
+  // And onset_tolerance_s before the onset, between the check points.
+  if (strikes && span > options_.onset_tolerance_s) {
+    const double s = 1 - options_.onset_tolerance_s / span;
+    ForwardKinematics(model_, (1 - s) * a.q + s * b.q, &data_);
+    early_bottom(s);
+  }
   if (worst > 0 || hand_worst <= 0) return worst;
   *t_worst = s_hand;
   return hand_worst;
@@ -531,7 +560,7 @@ KeyFrame Between(const Keyboard& keyboard, const KeyFrame& fa, const KeyFrame& f
 void PoseSolver::Refine(const KeyFrame& fa, const KeyPose& a, const KeyFrame& fb, const KeyPose& b,
                         int depth, std::vector<KeyFrame>* frames, std::vector<KeyPose>* poses) {
   double s = 0.5;
-  if (depth >= options_.max_insertions || fb.time_s - fa.time_s < 4e-3 ||
+  if (depth >= options_.max_insertions || fb.time_s - fa.time_s < options_.min_interval_s ||
       WorstEntry(fa, a, fb, b, &s) <= 0)
     return;
   // Solve the in-between frame from the interpolated pose there (not too near either end, so

@@ -44,6 +44,14 @@ struct KeyPoseOptions {
   double check_travel_m = 0.003;
   double hold_tolerance_m = 0.0005;
   int max_insertions = 10;
+  // Intervals shorter than this are not split further, s (a free finger swept through a key
+  // between two in-between poses 2.7 ms apart: Für Elise, G#4 at 27.73 s, method C, group a).
+  double min_interval_s = 0.001;
+  // A struck key reaches its bottom (bottom_fraction of its dip, where MetricsOptions counts
+  // it) no earlier than onset_tolerance_s before its onset: where the interpolated pad is there
+  // sooner (at a check point, or at that moment), an in-between frame is inserted.
+  double bottom_fraction = 0.995;
+  double onset_tolerance_s = 0.0006;
   // A key struck without a pre-keying frame before it (group a) goes down within the last
   // strike_s before its onset (a pianist's key descent takes 10–30 ms): where the interpolated
   // pad enters it earlier, an in-between frame is inserted, with that finger kept clear above.
@@ -96,7 +104,8 @@ double FloorBelow(const Keyboard& keyboard, double x, double z, double slack_m,
                   double front_margin_m);
 
 // Solves every frame in order, each from the previous pose (the first from q_start; a key frame
-// that does not converge from it is retried from q_b), and inserts the in-between frames of
+// whose targets are not reached from it is retried from q_b, not its clearance pins, whose
+// fallback is the height-only bound), and inserts the in-between frames of
 // KeyPoseOptions into `frames` (poses and frames stay one to one). A frame out of reach is
 // retried with its released fingers free, then its held keys let go, then its pre-keying fingers
 // free too. An unreachable frame is a value: its pose is the IK's best, and a warning names it.

@@ -42,10 +42,21 @@ bool OnsetError(const Motion& motion, const ArmModel& model, const Key& key, dou
   constexpr double kStepS = 0.002;
   const double t0 = std::max(onset_s - o.onset_search_s, std::min(earliest_s, onset_s));
   const double t1 = onset_s + 0.5 * o.onset_search_s;
-  const int n = static_cast<int>(std::ceil((t1 - t0) / kStepS));
-  std::vector<double> d(static_cast<std::size_t>(n) + 1);
+  const int steps = static_cast<int>(std::ceil((t1 - t0) / kStepS));
+  std::vector<double> t;
+  for (int i = 0; i <= steps; ++i)
+    t.push_back(t0 + i * kStepS);
+  // And the arm's key poses: there the pads are on their targets, and a struck key may be at its
+  // bottom for less than a step around one (the grid stepped over D#5's strike and timed it at
+  // the next hold pose, 13.9 ms late: Für Elise corpus, 66.58 s, method A, group b).
+  const std::vector<double>& poses = motion.track(model.side()).time_s;
+  t.insert(t.end(), std::upper_bound(poses.begin(), poses.end(), t0),
+           std::lower_bound(poses.begin(), poses.end(), t1));
+  std::sort(t.begin(), t.end());
+  const int n = static_cast<int>(t.size()) - 1;
+  std::vector<double> d(t.size());
   for (int i = 0; i <= n; ++i)
-    d[i] = ArmDepression(motion, model, key, t0 + i * kStepS, data);
+    d[i] = ArmDepression(motion, model, key, t[i], data);
   // A key still down from its previous note must come up before this note can strike it.
   int start = 0;
   while (start <= n && d[start] > o.false_fraction)
@@ -59,7 +70,7 @@ bool OnsetError(const Motion& motion, const ArmModel& model, const Key& key, dou
   int i = start;
   while (d[i] < threshold)
     ++i;
-  double lo = t0 + (i - 1) * kStepS, hi = t0 + i * kStepS;
+  double lo = i > 0 ? t[i - 1] : t[0], hi = t[i];
   if (i > start) {
     for (int k = 0; k < 20; ++k) {
       const double mid = 0.5 * (lo + hi);

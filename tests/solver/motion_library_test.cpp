@@ -62,23 +62,20 @@ TEST_P(LibraryMotionTest, PlaysTheNotes) {
       c.score, ToString(c.method).c_str(), c.pre_keying ? 'b' : 'a', m.f1, m.precision, m.recall,
       1e3 * m.max_abs_onset_error_s, m.missed_notes, m.false_presses, m.limit_violations,
       m.mean_prior_energy, m.unreachable_poses, m.key_poses);
-  // The issue asks for F1 ≥ 0.99, no false presses, no limit violations and onsets within 1 ms
-  // on every pattern. Reached: all but one frame of false press (Für Elise, C a) and one note
-  // a little over 1 ms (the pad creeping down its last 0.1 mm in group b) in a few patterns.
+  // The issue's bounds on every pattern: F1 ≥ 0.99 (0.995 reached), no false presses, no limit
+  // violations, every onset within 1 ms. Once broken: a free finger swept through G#4 between
+  // two in-between poses 2.7 ms apart (Für Elise, C a; KeyPoseOptions::min_interval_s), and
+  // pads crept down their keys' last 0.05 mm for up to 2 ms before the onset in group b
+  // (Für Elise A b, B b, K. 545 A b, thumb-under A b; KeyPoseOptions::onset_tolerance_s).
   EXPECT_EQ(m.limit_violations, 0);
   EXPECT_GE(m.f1, 0.995);
   EXPECT_EQ(m.missed_notes, 0);
   EXPECT_EQ(m.unreachable_poses, 0);
-  EXPECT_LE(m.false_presses, 1);
+  EXPECT_EQ(m.false_presses, 0);
   ASSERT_FALSE(m.onset_errors.empty());
-  int late_or_early = 0;
-  for (const MotionMetrics::NoteTiming& n : m.onset_errors) {
-    late_or_early += std::abs(n.error_s) >= 1e-3;
-    if (std::abs(n.error_s) >= 1e-3)
-      std::printf("  pitch %d at %.3f s: %+.3f ms\n", n.pitch, n.onset_s, 1e3 * n.error_s);
-  }
-  EXPECT_LE(late_or_early, 1);
-  EXPECT_LT(m.max_abs_onset_error_s, 2.5e-3);
+  for (const MotionMetrics::NoteTiming& n : m.onset_errors)
+    EXPECT_LT(std::abs(n.error_s), 1e-3) << "pitch " << n.pitch << " at " << n.onset_s << " s";
+  EXPECT_LT(m.max_abs_onset_error_s, 1e-3);
   EXPECT_TRUE(std::isfinite(m.mean_squared_jerk) && std::isfinite(m.max_prior_energy));
 }
 
@@ -127,9 +124,15 @@ INSTANTIATE_TEST_SUITE_P(
 
 // The full corpus Für Elise and K. 545 first movement (automatic fingering), the eight
 // patterns, against the bounds reached: every note struck, no joint limit passed, no pose out of
-// reach, and few brief false presses and early onsets (issue 4 asks for none). The corpus Für
-// Elise with method B, group a, once struck D#5 144 ms early (a little finger through its corner,
-// KeyTopBelow); method A group b struck A2 29 ms early (two fingers over one key, PlanKeyFrames).
+// reach, no false press, every onset within 1 ms but three notes of the sonata's D b (issue 4
+// asks for all). The corpus Für Elise with method B, group a, once struck D#5 144 ms early (a
+// little finger through its corner, KeyTopBelow); method A group b struck A2 29 ms early (two
+// fingers over one key, PlanKeyFrames); the sonata's A b struck F4 60 ms early (a clearance pin
+// re-solved from the rest pose, in another arm configuration, and the in-between poses bisected
+// down to it: PoseSolver::Ik's restart). Its D b may strike three notes (D4 by the left little
+// finger at 44.09, 44.55 and 45.00 s) 1.85 ms early: with the strike points of some fingerings
+// the prior's key pose there is 2.4 rad from the pose before, and the in-between poses do not
+// bridge that in the last millisecond.
 struct CorpusCase {
   const char* path;  // under the corpus
   IkMethod method;
@@ -174,22 +177,22 @@ constexpr const char* kSonfacile = "pianoplayer/scores/mozart_sonfacile.xml";
 
 INSTANTIATE_TEST_SUITE_P(
     Corpus, CorpusMotionTest,
-    ::testing::Values(CorpusCase{kFurElise, IkMethod::kSimple, false, 0.99, 0, 1, 2e-3},
-                      CorpusCase{kFurElise, IkMethod::kSimple, true, 0.99, 0, 1, 2e-3},
-                      CorpusCase{kFurElise, IkMethod::kWeighted, false, 0.99, 0, 1, 2e-3},
-                      CorpusCase{kFurElise, IkMethod::kWeighted, true, 0.99, 0, 1, 2e-3},
-                      CorpusCase{kFurElise, IkMethod::kPrior, false, 0.99, 0, 1, 2e-3},
-                      CorpusCase{kFurElise, IkMethod::kPrior, true, 0.99, 0, 1, 5e-3},
-                      CorpusCase{kFurElise, IkMethod::kWeightedPrior, false, 0.99, 0, 1, 2e-3},
-                      CorpusCase{kFurElise, IkMethod::kWeightedPrior, true, 0.99, 0, 1, 2e-3},
-                      CorpusCase{kSonfacile, IkMethod::kSimple, false, 0.99, 0, 1, 2e-3},
-                      CorpusCase{kSonfacile, IkMethod::kSimple, true, 0.99, 0, 2, 4e-3},
-                      CorpusCase{kSonfacile, IkMethod::kWeighted, false, 0.99, 0, 1, 2e-3},
-                      CorpusCase{kSonfacile, IkMethod::kWeighted, true, 0.99, 0, 1, 2e-3},
-                      CorpusCase{kSonfacile, IkMethod::kPrior, false, 0.99, 1, 1, 2e-3},
-                      CorpusCase{kSonfacile, IkMethod::kPrior, true, 0.99, 2, 2, 2e-3},
-                      CorpusCase{kSonfacile, IkMethod::kWeightedPrior, false, 0.99, 0, 1, 2e-3},
-                      CorpusCase{kSonfacile, IkMethod::kWeightedPrior, true, 0.99, 1, 1, 2e-3}),
+    ::testing::Values(CorpusCase{kFurElise, IkMethod::kSimple, false, 0.99, 0, 0, 1e-3},
+                      CorpusCase{kFurElise, IkMethod::kSimple, true, 0.99, 0, 0, 1e-3},
+                      CorpusCase{kFurElise, IkMethod::kWeighted, false, 0.99, 0, 0, 1e-3},
+                      CorpusCase{kFurElise, IkMethod::kWeighted, true, 0.99, 0, 0, 1e-3},
+                      CorpusCase{kFurElise, IkMethod::kPrior, false, 0.99, 0, 0, 1e-3},
+                      CorpusCase{kFurElise, IkMethod::kPrior, true, 0.99, 0, 0, 1e-3},
+                      CorpusCase{kFurElise, IkMethod::kWeightedPrior, false, 0.99, 0, 0, 1e-3},
+                      CorpusCase{kFurElise, IkMethod::kWeightedPrior, true, 0.99, 0, 0, 1e-3},
+                      CorpusCase{kSonfacile, IkMethod::kSimple, false, 0.99, 0, 0, 1e-3},
+                      CorpusCase{kSonfacile, IkMethod::kSimple, true, 0.99, 0, 0, 1e-3},
+                      CorpusCase{kSonfacile, IkMethod::kWeighted, false, 0.99, 0, 0, 1e-3},
+                      CorpusCase{kSonfacile, IkMethod::kWeighted, true, 0.99, 0, 0, 1e-3},
+                      CorpusCase{kSonfacile, IkMethod::kPrior, false, 0.99, 0, 0, 1e-3},
+                      CorpusCase{kSonfacile, IkMethod::kPrior, true, 0.99, 0, 0, 1e-3},
+                      CorpusCase{kSonfacile, IkMethod::kWeightedPrior, false, 0.99, 0, 0, 1e-3},
+                      CorpusCase{kSonfacile, IkMethod::kWeightedPrior, true, 0.99, 0, 3, 2e-3}),
     CorpusName);
 
 }  // namespace

@@ -3,6 +3,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
+#include <vector>
 
 #include "solver/key_frames.h"
 #include "solver/key_poses.h"
@@ -305,6 +307,51 @@ TEST(MotionMetricsTest, OneFingerLegatoLineTravelsAboveTheKeys) {
     // The finger lets each key go finger_transfer_s before the next onset.
     EXPECT_NEAR(PlayedReleases(p, o.key_frames)[0], 1.0 - o.key_frames.finger_transfer_s, 1e-12);
   }
+}
+
+// A key at its bottom only for a moment at its onset (the pad comes up 2.5 % of the dip 1.5 ms
+// later and down again 20 ms after): it reached the bottom at the onset, between two points of
+// the 2 ms search grid, which once timed it at the next pose, 17 ms late.
+TEST(MotionMetricsTest, OnsetAtAKeyPoseBetweenTheGridPoints) {
+  const Keyboard& keyboard = DefaultKeyboard();
+  const ArmModel left(ArmModelOptions{}, Side::kLeft), right(ArmModelOptions{}, Side::kRight);
+  const Eigen::Vector3d strike = keyboard.StrikePoint(64, {3, {}});
+  IkOptions ik;
+  ik.method = IkMethod::kSimple;
+  ik.tolerance_m = 1e-7;
+  JointVector q = right.q_b();
+  ArmTrack track;
+  const std::vector<std::pair<double, Eigen::Vector3d>> pads = {
+      {0.49, strike + Eigen::Vector3d(0, 0.003, 0)},
+      {0.50, keyboard.PressedPoint(64, strike, 1.0)},
+      {0.5015, keyboard.PressedPoint(64, strike, 0.975)},
+      {0.52, keyboard.PressedPoint(64, strike, 1.0)}};
+  for (const auto& [t, p] : pads) {
+    KeyPoseTargets targets;
+    targets.p_KF[2] = p;
+    const IkResult r = SolveKeyPose(right, targets, q, ik);
+    ASSERT_EQ(r.status, IkStatus::kConverged);
+    q = r.q;
+    track.time_s.push_back(t);
+    track.q.push_back(q);
+    track.residual_m.push_back(r.residual_m);
+    track.status.push_back(r.status);
+  }
+  ArmTrack rest;
+  rest.time_s = {0.0, 1.0};
+  rest.q = {left.q_b(), left.q_b()};
+  rest.residual_m = {0, 0};
+  rest.status = {IkStatus::kConverged, IkStatus::kConverged};
+  const Motion motion(rest, track, Interpolation::kLinear);
+  // The key's earlier note starts the search at 0.3791 s: grid points at 0.4991 and 0.5011 s.
+  const std::vector<scores::Note> notes = {MakeNote(64, 0.1, 0.3791, 3), MakeNote(64, 0.5, 0.9, 3)};
+  const MotionMetrics m = ComputeMotionMetrics(motion, notes, left, right, keyboard);
+  const auto second =
+      std::find_if(m.onset_errors.begin(), m.onset_errors.end(),
+                   [](const MotionMetrics::NoteTiming& n) { return n.onset_s > 0.4; });
+  ASSERT_NE(second, m.onset_errors.end());
+  EXPECT_LE(second->error_s, 0.0);
+  EXPECT_GT(second->error_s, -1e-3);
 }
 
 TEST(MotionMetricsTest, ArmsAtRestPlayNothing) {
