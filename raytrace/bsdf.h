@@ -121,6 +121,39 @@ class Bsdf {
   Vec3 ng_;
 };
 
+// The sine and cosine of an angle.
+struct SinCos {
+  float s, c;
+};
+// sin and cos of |a| <= π/4 rad (Cephes' sinf/cosf polynomials, within 2 ulp there): the
+// warps' angles come from samples in [0, 1), so they need no general range reduction, and a
+// libm sincosf call was about 90 instructions in the renderer's profile.
+inline SinCos SinCosQuarterPi(float a) {
+  const float z = a * a;
+  const float s = ((-1.9515295891e-4f * z + 8.3321608736e-3f) * z - 1.6666654611e-1f) * z * a + a;
+  const float c =
+      ((2.443315711809948e-5f * z - 1.388731625493765e-3f) * z + 4.166664568298827e-2f) * z * z -
+      0.5f * z + 1;
+  return {s, c};
+}
+// sin and cos of 2π·turns for |turns| < 2^20, reduced to a quarter turn without rounding
+// error (4·turns and its distance to the nearest integer are exact in float).
+inline SinCos SinCosTurns(float turns) {
+  const float t = 4 * turns;
+  const int q = static_cast<int>(t + (t >= 0 ? 0.5f : -0.5f));
+  const SinCos r = SinCosQuarterPi((t - static_cast<float>(q)) * (kPi / 2));
+  switch (q & 3) {
+    case 0:
+      return r;
+    case 1:
+      return {r.c, -r.s};
+    case 2:
+      return {-r.s, -r.c};
+    default:
+      return {-r.c, r.s};
+  }
+}
+
 // Uniform and cosine-weighted warps of [0, 1)² with their pdfs.
 Vec2 SampleUniformDisk(Vec2 u);
 Vec3 SampleCosineHemisphere(Vec2 u);

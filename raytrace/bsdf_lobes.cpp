@@ -7,15 +7,14 @@ Vec2 SampleUniformDisk(Vec2 u) {
   // Shirley–Chiu concentric map keeps the strata of u.
   const float ox = 2 * u.x - 1, oy = 2 * u.y - 1;
   if (ox == 0 && oy == 0) return {0, 0};
-  float r, theta;
   if (std::abs(ox) > std::abs(oy)) {
-    r = ox;
-    theta = kPi / 4 * (oy / ox);
-  } else {
-    r = oy;
-    theta = kPi / 2 - kPi / 4 * (ox / oy);
+    // θ = π/4 · oy/ox.
+    const SinCos t = SinCosQuarterPi(kPi / 4 * (oy / ox));
+    return {ox * t.c, ox * t.s};
   }
-  return {r * std::cos(theta), r * std::sin(theta)};
+  // θ = π/2 − φ with φ = π/4 · ox/oy: cos θ = sin φ, sin θ = cos φ.
+  const SinCos f = SinCosQuarterPi(kPi / 4 * (ox / oy));
+  return {oy * f.s, oy * f.c};
 }
 
 Vec3 SampleCosineHemisphere(Vec2 u) {
@@ -27,15 +26,15 @@ Vec3 SampleCosineHemisphere(Vec2 u) {
 Vec3 SampleUniformSphere(Vec2 u) {
   const float z = 1 - 2 * u.x;
   const float r = std::sqrt(std::max(0.0f, 1 - z * z));
-  const float phi = 2 * kPi * u.y;
-  return {r * std::cos(phi), r * std::sin(phi), z};
+  const SinCos phi = SinCosTurns(u.y);
+  return {r * phi.c, r * phi.s, z};
 }
 
 Vec3 SampleUniformCone(Vec2 u, float cos_max) {
   const float cos_t = (1 - u.x) + u.x * cos_max;
   const float sin_t = std::sqrt(std::max(0.0f, 1 - cos_t * cos_t));
-  const float phi = 2 * kPi * u.y;
-  return {sin_t * std::cos(phi), sin_t * std::sin(phi), cos_t};
+  const SinCos phi = SinCosTurns(u.y);
+  return {sin_t * phi.c, sin_t * phi.s, cos_t};
 }
 
 // --- Diffuse ---

@@ -53,17 +53,17 @@ class TabulatedEnvironment final : public Light {
   std::optional<LightSample> Sample(const Vec3&, Vec2 u) const override {
     float map_pdf;
     const Vec2 uv = distrib_.Sample(u, &map_pdf);
-    // EquirectToDirection with sin θ computed once: the same numbers.
-    const float theta = uv.y * kPi;
-    const float sin_theta = std::sin(theta);
-    if (map_pdf == 0 || sin_theta == 0) return std::nullopt;
-    const float phi = (uv.x - 0.5f) * 2 * kPi;
-    const Vec3 wi(sin_theta * std::sin(phi), std::cos(theta), -sin_theta * std::cos(phi));
-    return LightSample{radiance_(wi), wi, 1e30f, map_pdf / (2 * kPi * kPi * sin_theta), false};
+    // EquirectToDirection, θ = π·uv.y and φ = 2π·(uv.x − 1/2), with the warps' sin/cos.
+    const SinCos theta = SinCosTurns(0.5f * uv.y);
+    if (map_pdf == 0 || theta.s == 0) return std::nullopt;
+    const SinCos phi = SinCosTurns(uv.x - 0.5f);
+    const Vec3 wi(theta.s * phi.s, theta.c, -theta.s * phi.c);
+    return LightSample{radiance_(wi), wi, 1e30f, map_pdf / (2 * kPi * kPi * theta.s), false};
   }
   float Pdf(const Vec3&, const Vec3& wi, const LightHit&) const override {
     const Vec2 uv = DirectionToEquirect(wi);
-    const float sin_theta = std::sin(uv.y * kPi);
+    // sin θ as Sample computes it.
+    const float sin_theta = SinCosTurns(0.5f * uv.y).s;
     if (sin_theta == 0) return 0;
     return distrib_.Pdf(uv) / (2 * kPi * kPi * sin_theta);
   }

@@ -35,8 +35,20 @@ constexpr ByteTables MakeSobol1ReversedTables() {
   return t;
 }
 
+// Byte k of a reversed index is byte 3 − k of the index with its bits reversed.
+constexpr ByteTables MakeSobol1OfReversedTables() {
+  const ByteTables t = MakeSobol1ReversedTables();
+  ByteTables r{};
+  for (int byte = 0; byte < 4; ++byte) {
+    for (uint32_t b = 0; b < 256; ++b) {
+      r[byte][b] = t[3 - byte][ReverseBitsSlow(b) >> 24];
+    }
+  }
+  return r;
+}
+
 }  // namespace
 
-constexpr ByteTables kSobol1Reversed = MakeSobol1ReversedTables();
+constexpr ByteTables kSobol1OfReversed = MakeSobol1OfReversedTables();
 
 }  // namespace ph::raytrace::sampler_internal

@@ -24,11 +24,14 @@ inline uint32_t HashCombine(uint32_t seed, uint32_t v) {
 
 namespace sampler_internal {
 
-// Sobol dimension 1 (polynomial x + 1) with its bits reversed, as four byte tables: the XOR
-// of the generator matrix's columns for each byte of the index, so a point costs four
-// lookups, not 32 steps. Defined in sampler.cpp, built at compile time.
+// Sobol dimension 1 (polynomial x + 1) with its bits reversed, taking the index with its
+// bits reversed, as four byte tables: the XOR of the generator matrix's columns for each
+// byte, so a point costs four lookups, not 32 steps. Sobol1OfReversed(ReverseBits(i)) is
+// ReverseBits(Sobol1(i)), the form the Owen scramble takes it in, and taking the index
+// reversed lets Get2D look it up before (and beside) reversing the shuffled index. Defined
+// in sampler.cpp, built at compile time.
 using ByteTables = std::array<std::array<uint32_t, 256>, 4>;
-extern const ByteTables kSobol1Reversed;
+extern const ByteTables kSobol1OfReversed;
 
 inline uint32_t ReverseBits(uint32_t x) {
   // Reverse the bits within each byte, then the bytes with one bswap.
@@ -36,6 +39,15 @@ inline uint32_t ReverseBits(uint32_t x) {
   x = ((x >> 2) & 0x33333333u) | ((x & 0x33333333u) << 2);
   x = ((x >> 4) & 0x0F0F0F0Fu) | ((x & 0x0F0F0F0Fu) << 4);
   return __builtin_bswap32(x);
+}
+
+// Two reversals at once: the low and high halves of x reversed in place, i.e.
+// (ReverseBits(hi) as the low half, ReverseBits(lo) as the high half) of ReverseBits64(x).
+inline uint64_t ReverseBits64(uint64_t x) {
+  x = ((x >> 1) & 0x5555555555555555u) | ((x & 0x5555555555555555u) << 1);
+  x = ((x >> 2) & 0x3333333333333333u) | ((x & 0x3333333333333333u) << 2);
+  x = ((x >> 4) & 0x0F0F0F0F0F0F0F0Fu) | ((x & 0x0F0F0F0F0F0F0F0Fu) << 4);
+  return __builtin_bswap64(x);
 }
 
 // Laine–Karras style permutation with Vegdahl's improved constants: scrambles the bits of a
@@ -53,10 +65,11 @@ inline uint32_t NestedUniformScramble(uint32_t x, uint32_t seed) {
   return ReverseBits(LaineKarras(ReverseBits(x), seed));
 }
 
-// ReverseBits(Sobol1(index)), the form the Owen scramble takes it in.
-inline uint32_t ReversedSobol1(uint32_t index) {
-  return kSobol1Reversed[0][index & 0xFF] ^ kSobol1Reversed[1][(index >> 8) & 0xFF] ^
-         kSobol1Reversed[2][(index >> 16) & 0xFF] ^ kSobol1Reversed[3][index >> 24];
+inline uint32_t Sobol1OfReversed(uint32_t reversed_index) {
+  return kSobol1OfReversed[0][reversed_index & 0xFF] ^
+         kSobol1OfReversed[1][(reversed_index >> 8) & 0xFF] ^
+         kSobol1OfReversed[2][(reversed_index >> 16) & 0xFF] ^
+         kSobol1OfReversed[3][reversed_index >> 24];
 }
 
 inline float ToUnit(uint32_t x) {
@@ -130,11 +143,16 @@ class Sampler {
       cached_2d_ |= 1u << d;
     }
     const DimensionSeeds& s = seeds_[d];
-    const uint32_t shuffled = Shuffled(s.shuffle);
-    const float x = ToUnit(ReverseBits(LaineKarras(shuffled, s.x_2d)));
-    // NestedUniformScramble(Sobol1(shuffled), s.y_2d), with the inner reversal in the table.
-    const float y = ToUnit(ReverseBits(LaineKarras(ReversedSobol1(shuffled), s.y_2d)));
-    return {x, y};
+    // shuffled = Shuffled(s.shuffle); the table reads its reversal, which comes first.
+    const uint32_t reversed_shuffled = LaineKarras(reversed_index_, s.shuffle);
+    const uint32_t shuffled = ReverseBits(reversed_shuffled);
+    // x = ReverseBits(LK(shuffled, x_2d)) and, with the inner reversal in the table,
+    // y = NestedUniformScramble(Sobol1(shuffled), y_2d) = ReverseBits(LK(ReverseBits(Sobol1(..)))),
+    // both reversed by one 64-bit reversal.
+    const uint64_t both = ReverseBits64(
+        static_cast<uint64_t>(LaineKarras(shuffled, s.x_2d)) |
+        static_cast<uint64_t>(LaineKarras(Sobol1OfReversed(reversed_shuffled), s.y_2d)) << 32);
+    return {ToUnit(static_cast<uint32_t>(both >> 32)), ToUnit(static_cast<uint32_t>(both))};
   }
 
   uint32_t dimension() const { return dimension_; }

@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <random>
 #include <string>
 #include <vector>
@@ -244,6 +246,29 @@ TEST(BsdfEvalPdf, EqualsEvalAndPdfExactly) {
       ASSERT_EQ(f.z, f_ref.z) << c.name;
     }
   }
+}
+
+// The warps' polynomial sine and cosine against libm in double, over several turns either
+// side of zero (the reduction) and over the quarter-turn the polynomials cover.
+TEST(Warps, SinCosMatchLibmToAFewUlp) {
+  double worst_turns = 0, worst_quarter = 0;
+  for (int i = -400000; i <= 400000; ++i) {
+    const float turns = static_cast<float>(i) * 5e-6f;
+    const SinCos t = SinCosTurns(turns);
+    const double x = 2 * 3.14159265358979323846 * turns;
+    worst_turns = std::max({worst_turns, std::abs(t.s - std::sin(x)), std::abs(t.c - std::cos(x))});
+    const float a = turns * (kPi / 8);  // |a| <= π/4
+    const SinCos q = SinCosQuarterPi(a);
+    worst_quarter = std::max(
+        {worst_quarter, std::abs(q.s - std::sin(double{a})), std::abs(q.c - std::cos(double{a}))});
+  }
+  EXPECT_LT(worst_turns, 2e-7);
+  EXPECT_LT(worst_quarter, 2e-7);
+  // Exact at the quarter turns.
+  EXPECT_EQ(SinCosTurns(0).s, 0.0f);
+  EXPECT_EQ(SinCosTurns(0.25f).c, 0.0f);
+  EXPECT_EQ(SinCosTurns(0.5f).s, 0.0f);
+  EXPECT_EQ(SinCosTurns(-0.25f).s, -1.0f);
 }
 
 TEST(Fresnel, KnownValues) {

@@ -121,6 +121,37 @@ BENCHMARK(BM_RendererVsRawAvx2)->Args({512, 64, 0})->Iterations(1)->Unit(benchma
 BENCHMARK(BM_RendererVsRawDefaultIsa)->Args({256, 16, 0})->Iterations(1)->Unit(benchmark::kSecond);
 BENCHMARK(BM_RendererVsRawAvx2)->Args({256, 16, 0})->Iterations(1)->Unit(benchmark::kSecond);
 
+// One thread, no raw run: the renderer alone, small enough to run under callgrind
+// (`valgrind --tool=callgrind --toggle-collect='ph::raytrace::Render*'`), where the
+// instructions per ray are the steady figure on a loaded machine.
+void BM_RendererOnly(benchmark::State& state) {
+  Scene scene;
+  BuildBenchmarkScene(&scene, {});
+  RenderOptions o;
+  o.width = o.height = static_cast<int>(state.range(0));
+  o.spp = static_cast<int>(state.range(1));
+  o.threads = 1;
+  const Camera camera(testing::CornellCamera(), o.width, o.height);
+  RenderStats stats;
+  for (auto _ : state)
+    benchmark::DoNotOptimize(Render(scene, camera, o, &stats));
+  state.counters["rays"] = static_cast<double>(stats.TotalRays());
+  state.counters["extension"] = static_cast<double>(stats.rays.extension);
+  state.counters["shadow"] = static_cast<double>(stats.rays.shadow);
+}
+BENCHMARK(BM_RendererOnly)->Args({96, 8})->Iterations(1)->Unit(benchmark::kSecond);
+
+// Embree's raw rtcIntersect1 on 2^16 incoherent rays on one thread, for callgrind
+// (`--toggle-collect='ph::raytrace::EmbreeScene::IntersectRaw*'`).
+void BM_RawOnly(benchmark::State& state) {
+  Scene scene;
+  BuildBenchmarkScene(&scene, {});
+  const std::vector<RawRay> rays = IncoherentRays(1 << 16);
+  for (auto _ : state)
+    benchmark::DoNotOptimize(scene.bvh().IntersectRaw(rays));
+}
+BENCHMARK(BM_RawOnly)->Iterations(1)->Unit(benchmark::kMillisecond);
+
 void BM_BuildScene100k(benchmark::State& state) {
   for (auto _ : state) {
     Scene scene;
