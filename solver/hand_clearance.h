@@ -61,6 +61,10 @@ struct ClearanceOptions {
   // takes a capsule more than this deeper into a key than either pose has it, m: less is
   // within the margin.
   double interval_slack_m = 0.0005;
+  // A free finger whose capsules stay deeper than this after the step is tried again from its
+  // rest shape and from a straight, lifted one, at key frames (KeyPoseOptions::hand_clearance),
+  // m.
+  double reseed_depth_m = 0.005;
   int max_iterations = 30;
   int stall_iterations = 4;
   double max_step_rad = 0.15;

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cmath>
 #include <cstdio>
 
@@ -126,6 +127,14 @@ class PoseSolver {
   // The fingers ClearHand may move (bit f for finger f + 1): all at a key frame; in an
   // in-between frame only those free at both its ends, so that no finger's way to a key bends.
   unsigned movable_ = (1u << kNumFingers) - 1;
+
+ public:
+  // The free fingers ClearHand may try other shapes for at a key frame
+  // (ClearanceOptions::reseed_depth_m): those without a target in the key frames either side
+  // too (one about to strike or just released keeps its way).
+  unsigned reseedable = (1u << kNumFingers) - 1;
+
+ private:
   Drop drop_ = kKeepAll;  // what the last Solve(frame, q0) let go
 };
 
@@ -260,23 +269,103 @@ void PoseSolver::ClearHand(const KeyPoseTargets& targets, const PlayedKeys& play
     D.head<kWristDeviation + 1>().setZero();
     for (int f = 0; f < kNumFingers; ++f)
       if (targets.p_KF[f] || !(movable_ >> f & 1)) D.segment<4>(FingerFirstJoint(f + 1)).setZero();
-    HandClearance::Allowance allowance{};
     const std::vector<ClearanceCapsule>& capsules = clearance_.capsules();
+    // The capsules the step moves (a free finger's), and the deepest of them at a pose.
+    std::uint32_t moved = 0;
+    for (int i = 0; i < static_cast<int>(capsules.size()); ++i)
+      for (std::uint32_t bits = capsules[i].chain; bits != 0; bits &= bits - 1)
+        if (D[std::countr_zero(bits)] > 0) moved |= std::uint32_t{1} << i;
+    const auto deepest_moved = [&](const JointVector& q_at) {
+      ForwardKinematics(model_, q_at, &data_);
+      double deepest = 0;
+      for (int i = 0; i < static_cast<int>(capsules.size()); ++i)
+        if (moved >> i & 1)
+          deepest = std::max(deepest, clearance_.Depth(data_, i, played, 0.0).depth_m);
+      return deepest;
+    };
+    // The step from `seed`: true and *q_out when it keeps the pads' bounds.
+    const auto attempt_from = [&](const JointVector& seed, const KeyPoseTargets& bounds,
+                                  JointVector* q_out) {
+      HandClearance::Allowance allowance{};
+      ForwardKinematics(model_, seed, &data_);
+      for (int attempt = 0; attempt < 3; ++attempt) {
+        std::uint32_t stuck = 0;
+        JointVector q = seed;
+        const bool ok = clearance_.Clear(bounds, played, D, options_.ik.tolerance_m, &q,
+                                         &pose->iterations, &allowance, &stuck);
+        if (ok) {
+          *q_out = q;
+          return true;
+        }
+        if (stuck == 0) return false;
+        for (int i = 0; i < static_cast<int>(capsules.size()); ++i) {
+          if (!(stuck >> i & 1)) continue;
+          allowance[i] =
+              std::max(allowance[i],
+                       clearance_.Depth(data_, i, played, options_.clearance.margin_m).depth_m +
+                           options_.clearance.tolerance_m);
+        }
+      }
+      return false;
+    };
     JointVector q = result->q;
-    bool cleared = false;
-    for (int attempt = 0; attempt < 3 && !cleared; ++attempt) {
-      std::uint32_t stuck = 0;
-      q = result->q;
-      cleared = clearance_.Clear(bounded, played, D, options_.ik.tolerance_m, &q, &pose->iterations,
-                                 &allowance, &stuck);
-      if (stuck == 0) break;
-      for (int i = 0; i < static_cast<int>(capsules.size()); ++i) {
-        if (!(stuck >> i & 1)) continue;
-        allowance[i] = std::max(
-            allowance[i], clearance_.Depth(data_, i, played, options_.clearance.margin_m).depth_m +
-                              options_.clearance.tolerance_m);
+    double best = INFINITY;
+    if (attempt_from(result->q, bounded, &q)) best = deepest_moved(q);
+    // A free finger caught in a hook (curled down between the keys, its pad above them but its
+    // knuckles inside: the step is local and stalls there; Für Elise's left hand stretching from
+    // E2 to E3, 35 mm deep) clears from another shape of its own: its rest shape, and one
+    // lifted straight (MCP level, PIP and DIP slightly bent). Its pose is the null space's, so
+    // any shape that clears is as good; the one that leaves the least depth is kept. Only at key
+    // frames: a new shape in an in-between frame bent a finger's way to its next key (a C5 in
+    // Für Elise C b came down 1.002 ms early).
+    if (!in_between_ && best > options_.clearance.reseed_depth_m) {
+      for (int shape = 0; shape < 2; ++shape) {
+        JointVector seed = result->q;
+        unsigned moved_fingers = 0;
+        for (int f = 1; f < kNumFingers; ++f) {
+          const int a = FingerFirstJoint(f + 1);
+          if (D[a + 1] == 0 || !(reseedable >> f & 1)) continue;
+          moved_fingers |= 1u << f;
+          for (int k = 1; k < 4; ++k) {
+            const double lifted = k == 1 ? 0.0 : k == 2 ? 0.35 : 0.17;
+            seed[a + k] = std::clamp(shape == 0 ? model_.q_b()[a + k] : lifted,
+                                     model_.lower()[a + k], model_.upper()[a + k]);
+          }
+        }
+        if (moved_fingers == 0) break;
+        // Its free pads are bounded above the keys where the seed puts them, and must be
+        // above the keys where the step leaves them.
+        KeyPoseTargets seed_bounds = targets;
+        ForwardKinematics(model_, seed, &data_);
+        for (int f = 0; f < kNumFingers; ++f) {
+          if (seed_bounds.p_KF[f] || !(moved_fingers >> f & 1)) continue;
+          const Eigen::Vector3d& p = data_.p_KP[f];
+          const double floor = FloorBelow(keyboard_, p.x(), p.z(), options_.clearance_slack_m,
+                                          options_.front_margin_m);
+          if (std::isfinite(floor))
+            seed_bounds.y_KF_min[f] =
+                std::max(seed_bounds.y_KF_min[f].value_or(-INFINITY), floor + options_.clearance_m);
+        }
+        JointVector candidate;
+        if (!attempt_from(seed, seed_bounds, &candidate)) continue;
+        const double depth = deepest_moved(candidate);
+        bool pads_clear = true;
+        for (int f = 0; f < kNumFingers; ++f) {
+          if (targets.p_KF[f] || !(moved_fingers >> f & 1)) continue;
+          const Eigen::Vector3d& p = data_.p_KP[f];
+          pads_clear &= !(p.y() < FloorBelow(keyboard_, p.x(), p.z(), options_.clearance_slack_m,
+                                             options_.front_margin_m) +
+                                      0.5 * options_.clearance_m);
+        }
+        if (!pads_clear) continue;
+        if (depth < best - 1e-4) {
+          best = depth;
+          q = candidate;
+        }
       }
     }
+    const bool cleared = std::isfinite(best);
+    ForwardKinematics(model_, result->q, &data_);
     if (cleared) result->q = q;
   }
   ForwardKinematics(model_, result->q, &data_);
@@ -599,7 +688,15 @@ std::vector<KeyPose> SolveKeyPoses(const ArmModel& model, const Keyboard& keyboa
   // Per finger, the note whose held key it let go: it does not take that key again.
   std::array<int, kNumFingers> let_go;
   let_go.fill(-1);
-  for (KeyFrame frame : *frames) {
+  for (size_t i = 0; i < frames->size(); ++i) {
+    KeyFrame frame = (*frames)[i];
+    solver.reseedable = 0;
+    for (int f = 0; f < kNumFingers; ++f) {
+      const auto free_in = [&](size_t k) {
+        return k >= frames->size() || (*frames)[k].fingers[f].role == FingerRole::kFree;
+      };
+      if (free_in(i) && free_in(i + 1) && (i == 0 || free_in(i - 1))) solver.reseedable |= 1u << f;
+    }
     for (int f = 0; f < kNumFingers; ++f) {
       FingerTarget& target = frame.fingers[f];
       if (target.note >= 0 && target.note == let_go[f] &&

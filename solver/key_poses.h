@@ -70,10 +70,14 @@ struct KeyPoseOptions {
   // free at one end only may be on its way to a strike). Where the interpolation takes a
   // capsule clear at both ends more than interval_slack_m into a key, an in-between frame is
   // inserted (solved like the others, it shortens the interpolated stretch).
-  // KeyPose::clearance_depth_m is what is left.
+  // At a key frame, a finger free there and in the key frames either side whose capsules stay
+  // deeper than clearance.reseed_depth_m (a finger hooked under the keys: the step is local) is
+  // tried again from its rest shape and from a straight one, and the shape leaving the least
+  // depth is kept. KeyPose::clearance_depth_m is what is left.
   // Off by default: with it, the library's patterns (solver_motion_library_test, all four
-  // methods, both groups) keep their bounds, but 8 of the corpus cases of that test do not
-  // (Für Elise A, B, C, D and Mozart's sonata facile C, D: F1, false presses, onsets).
+  // methods, both groups) keep their bounds, but 5 of the corpus cases of that test do not
+  // (Für Elise B b, D b: onsets 7.7 and 28.6 ms early; C a: 2 false presses; Mozart's sonata
+  // facile B b: F1 0.9898; C b: a pose out of reach).
   bool hand_clearance = false;
   ClearanceOptions clearance;
 };

@@ -23,6 +23,9 @@ constexpr double kWhiteStrikeFive = 0.025;
 constexpr double kWhiteStrikeThumb = 0.020;
 constexpr double kWhiteStrikeThumbIn = 0.045;  // thumb while the hand is among the black keys
 constexpr double kWhiteStrikeBackIn = 0.012;   // behind the black keys' front ends
+// A finger too wide for a white key's back part strikes this far in front of the black keys'
+// front ends: the fingertip reaches 5–7 mm past the pad, and the pressed key tilts it back.
+constexpr double kWhiteStrikeBeforeBlack = 0.010;
 // A black key this close (semitones) in the same hand's context draws the hand in.
 constexpr int kBlackNearSemitones = 7;
 
@@ -140,11 +143,19 @@ Eigen::Vector3d Keyboard::StrikePoint(int pitch, const StrikeContext& context) c
     return {k.centre_x, k.top_y, k.front_z - depth};
   }
   const bool in_among_black = BlackNear(pitch, context.neighbour_pitches);
+  // The black keys' front ends lie one gap behind the notch.
+  const double black_front_z = k.notch_z - options_.gap_m;
   if (in_among_black && finger != 1) {
-    // The narrow back part (C8 has none narrower: its back part is its full width). The black
-    // keys' front ends lie one gap behind the notch.
-    const double x = 0.5 * (k.back_x_min + k.back_x_max);
-    return {x, k.top_y, k.notch_z - options_.gap_m - kWhiteStrikeBackIn};
+    // The narrow back part (C8 has none narrower: its back part is its full width), when the
+    // finger fits between the black keys there with a gap to each side: a finger pressed 10 mm
+    // down between them would otherwise take both black neighbours down with its sides.
+    if (k.back_x_max - k.back_x_min >= options_.finger_width_m + 2 * options_.gap_m) {
+      const double x = 0.5 * (k.back_x_min + k.back_x_max);
+      return {x, k.top_y, black_front_z - kWhiteStrikeBackIn};
+    }
+    // Otherwise on the full-width front part, centred, just in front of the black keys.
+    return {k.centre_x, k.top_y,
+            std::min(k.front_z - kWhiteStrikeLong, black_front_z + kWhiteStrikeBeforeBlack)};
   }
   double depth = kWhiteStrikeLong;
   if (finger == 1) depth = in_among_black ? kWhiteStrikeThumbIn : kWhiteStrikeThumb;

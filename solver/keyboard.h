@@ -37,6 +37,15 @@ struct KeyboardOptions {
   double black_height_m = 0.0125;     // black top above the white tops
   double white_dip_m = 0.010;         // vertical travel of the front edge when fully down
   double black_dip_m = 0.008;
+  // A long finger's width where it strikes, for the rule of StrikePoint that keeps a finger too
+  // wide for a white key's back part in front of the black keys (the distal phalanx across the
+  // pad and the middle phalanx behind it: 14–16 mm and 16–18 mm in an adult, the scene's mesh
+  // 15–17 mm, every default back part between two black keys 12.7–14.3 mm). 0: every finger
+  // reaches in between them, the default: with 0.016 the pressing fingers' sides were in the
+  // keys beside theirs in 752 instead of 842 frames of the bundled Für Elise
+  // (scene_frame_test), but three corpus cases of solver_motion_library_test broke (Für Elise
+  // A b and C b struck a note 14 and 7 ms early, the sonatina's C b had a pose out of reach).
+  double finger_width_m = 0.0;
 };
 
 // One key in frame K (x toward the treble, y up, z toward the player), metres. A white key is
@@ -99,8 +108,12 @@ class Keyboard {
   //  white key, no black key near (see StrikeContext): on the front part's centre line, 30 mm
   //    behind the front edge for fingers 2–4, 25 mm for 5, 20 mm for the thumb;
   //  white key among black keys: fingers 2–5 on the back part's centre line, 12 mm behind the
-  //    black keys' front ends (the hand reaches in); the thumb stays on the front part, 45 mm
-  //    behind the front edge, just in front of the black keys.
+  //    black keys' front ends (the hand reaches in), when that back part is at least
+  //    finger_width_m + 2 gaps wide (always with the default 0); a finger wider than that (with
+  //    16 mm, every key but A0 and C8) cannot go down between the black keys without pressing
+  //    them with its sides, and strikes the front part's centre line 10 mm in front of the black
+  //    keys' front ends (and at least 30 mm behind the front edge); the thumb stays on the front
+  //    part, 45 mm behind the front edge, just in front of the black keys.
   Eigen::Vector3d StrikePoint(int pitch, const StrikeContext& context) const;
 
   // The point p_K (on the key's top at rest) once the key is pressed by a fraction 0..1 of its

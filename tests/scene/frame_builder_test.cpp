@@ -444,11 +444,14 @@ TEST_P(FrameBuilderTest, PadsTrackTheModelAndKeysOnlyMoveWhenPlayed) {
   // for it (that bent the striking paths), a pressing finger's sides enter the keys beside its
   // own (the mesh's distal phalanx, 15.5–17 mm wide, is wider than a white key's back between
   // two black keys, 12.6 mm), and some free fingers' capsules cannot come out by their own
-  // joints. The bounds below are what is reached, to keep it from getting worse.
+  // joints (their knuckles are inside: the left hand stretched from E2 to E3 in Für Elise,
+  // frames 281 and 1181, drops the middle and ring fingers' knuckles into G2..A#2; a free finger
+  // hooked under the keys is now tried from its rest shape and a straight one, at key frames).
+  // The bounds below are what is reached, to keep it from getting worse.
   const std::map<std::string, ContactBound> bounds = {
-      {"fur_elise", {870, 35.5, 320, 35.5}},
-      {"k545_opening", {545, 26.5, 305, 26.5}},
-      {"chord_progression", {492, 14.5, 110, 7.5}},
+      {"fur_elise", {855, 33.5, 295, 33.5}},
+      {"k545_opening", {500, 23.0, 220, 16.5}},
+      {"chord_progression", {492, 14.5, 105, 7.0}},
   };
   const ContactBound& bound = bounds.at(GetParam());
   EXPECT_LE(static_cast<int>(frames_with_contact.size()), bound.frames);

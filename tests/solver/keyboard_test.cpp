@@ -147,11 +147,33 @@ TEST(KeyboardTest, StrikePointsLieOnTheirKeysTop) {
   const Eigen::Vector3d thumb_in = kb.StrikePoint(64, {1, around});
   const Eigen::Vector3d thumb_out = kb.StrikePoint(64, {1, none});
   EXPECT_LT(e_in.z(), kb.key(64).notch_z);
+  EXPECT_NEAR(e_in.x(), 0.5 * (kb.key(64).back_x_min + kb.key(64).back_x_max), kTol);
   EXPECT_GT(e_out.z(), kb.key(64).notch_z);
   EXPECT_GT(thumb_in.z(), kb.key(64).notch_z);
   EXPECT_LT(thumb_in.z(), thumb_out.z());
   EXPECT_LT(e_out.z(), thumb_out.z());  // the thumb strikes nearer the front
   EXPECT_NEAR(e_out.z(), -0.030, kTol);
+  // A 16 mm finger does not fit E4's back part (13.7 mm between D#4 and F4 less a gap each
+  // side): it strikes the front part's centre line 10 mm in front of the black keys.
+  KeyboardOptions wide;
+  wide.finger_width_m = 0.016;
+  const Keyboard kb_wide(wide);
+  const Eigen::Vector3d e_wide = kb_wide.StrikePoint(64, {3, around});
+  EXPECT_NEAR(e_wide.z(), kb_wide.key(63).front_z + 0.010, kTol);
+  EXPECT_NEAR(e_wide.x(), kb_wide.key(64).centre_x, kTol);
+  EXPECT_GT(e_wide.z(), kb_wide.key(64).notch_z);
+  EXPECT_LT(e_wide.z(), e_out.z());
+  // Only the two end keys' back parts fit it (A0 with one black neighbour at the keyboard's
+  // edge, C8 with none); every other long finger stays in front of the black keys.
+  std::vector<int> reach_in;
+  for (const Key& k : kb_wide.keys()) {
+    if (k.black) continue;
+    const std::vector<int> near = {k.pitch + 1, k.pitch - 1};
+    const Eigen::Vector3d p = kb_wide.StrikePoint(k.pitch, {3, near});
+    EXPECT_TRUE(k.ContainsTop(p.x(), p.z())) << k.pitch;
+    if (p.z() < k.notch_z) reach_in.push_back(k.pitch);
+  }
+  EXPECT_EQ(reach_in, (std::vector<int>{kLowestPitch, kHighestPitch}));
   // On a black key: 15 mm behind its front end for finger 2, 10 mm for the thumb.
   EXPECT_NEAR(kb.StrikePoint(61, {2, none}).z(), kb.key(61).front_z - 0.015, kTol);
   EXPECT_NEAR(kb.StrikePoint(61, {1, none}).z(), kb.key(61).front_z - 0.010, kTol);
