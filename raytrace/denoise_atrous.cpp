@@ -80,6 +80,43 @@ void EstimateVarianceSpatially(const Film& film, const std::vector<Guide>& guide
   });
 }
 
+std::vector<float> SmoothOnSurfaces(const Film& film, const std::vector<Guide>& guide,
+                                    const std::vector<float>& value,
+                                    const std::vector<float>& variance, float k, int radius,
+                                    const DenoiseOptions& o, int threads) {
+  PH_CHECK(value.size() == guide.size() && variance.size() == guide.size());
+  const float k2 = k * k;
+  const int w = film.width, h = film.height;
+  std::vector<float> out(value.size());
+  ForRows(h, threads, [&](int y) {
+    for (int x = 0; x < w; ++x) {
+      const size_t p = film.Index(x, y);
+      double sw = 0, s1 = 0;
+      for (int dy = -radius; dy <= radius; ++dy) {
+        for (int dx = -radius; dx <= radius; ++dx) {
+          const int qx = x + dx, qy = y + dy;
+          if (qx < 0 || qy < 0 || qx >= w || qy >= h) continue;
+          const size_t q = film.Index(qx, qy);
+          if (q == p) {
+            sw += 1;
+            s1 += value[q];
+            continue;
+          }
+          const float d = value[p] - value[q];
+          const float e = GuideExponent(guide[p], guide[q], dx, dy, o) +
+                          d * d / (k2 * (variance[p] + variance[q]) + 1e-12f);
+          if (!(e <= kMaxExponent)) continue;
+          const double wq = std::exp(-e);
+          sw += wq;
+          s1 += wq * value[q];
+        }
+      }
+      out[p] = static_cast<float>(s1 / sw);  // the centre counts: sw ≥ 1
+    }
+  });
+  return out;
+}
+
 void ClampFireflies(const Film& film, const std::vector<Guide>& guide, float k, int threads,
                     Demodulated* d) {
   const std::vector<Color> in = d->c;

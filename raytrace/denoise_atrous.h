@@ -17,7 +17,10 @@ struct Guide {
   float z = 0;           // view depth (m)
   float gx = 0, gy = 0;  // |∂z/∂x|, |∂z/∂y| on the pixel's own surface (m per pixel)
   float coverage = 0;    // fraction of the pixel's camera rays that hit a surface
-  Color demod{1};        // the albedo divided out of the beauty (≥ kMinAlbedo per channel)
+  // Film::visibility smoothed (0..1), which Denoise fills in; 0, a constant column that the
+  // regression's ridge leaves out, from MakeGuides.
+  float visibility = 0;
+  Color demod{1};  // the albedo divided out of the beauty (≥ kMinAlbedo per channel)
   bool hit = false;
 };
 
@@ -60,6 +63,16 @@ Demodulated Demodulate(const std::vector<Guide>& guide, const std::vector<Color>
 // value, where it is not it overstates the noise, which only blurs more.
 void EstimateVarianceSpatially(const Film& film, const std::vector<Guide>& guide, int below_spp,
                                const DenoiseOptions& o, int threads, Demodulated* d);
+
+// The mean of `value` (one a pixel, of variance `variance`) over the (2 radius + 1)² pixels
+// about each pixel, weighed by the à-trous passes' normal, depth and albedo weights and by
+// exp(−(v_p − v_q)² / (k² (var_p + var_q))): a noisy feature smoothed along the surfaces and
+// not across its own steps that its noise cannot explain (a cross-bilateral prefilter, in the
+// manner of NFOR's feature prefiltering, Bitterli et al. 2016, §5.1).
+std::vector<float> SmoothOnSurfaces(const Film& film, const std::vector<Guide>& guide,
+                                    const std::vector<float>& value,
+                                    const std::vector<float>& variance, float k, int radius,
+                                    const DenoiseOptions& o, int threads);
 
 // Scales down fireflies: pixels whose luminance stands more than k standard deviations above
 // that of their 5×5 neighbourhood while their own noise could explain the step (it is less

@@ -10,8 +10,8 @@
 namespace ph::raytrace::denoise {
 namespace {
 
-// The regression's columns: a constant and 10 features.
-constexpr int kColumns = 11;
+// The regression's columns: a constant and 11 features.
+constexpr int kColumns = 12;
 using Design = Eigen::Matrix<float, kColumns, 1>;
 using Coefficients = Eigen::Matrix<float, kColumns, 3>;
 // Depth differences are measured in this fraction of the centre pixel's depth.
@@ -32,6 +32,7 @@ Design Row(const Guide& gp, const Guide& gq, int dx, int dy, float inv_r) {
   x[8] = gq.coverage - gp.coverage;
   x[9] = static_cast<float>(dx) * inv_r;
   x[10] = static_cast<float>(dy) * inv_r;
+  x[11] = gq.visibility - gp.visibility;
   return x;
 }
 

@@ -10,7 +10,8 @@ namespace ph::raytrace::denoise {
 
 // Fits, in the window of (2 r + 1)² pixels about every `o.regression_stride`-th pixel p (r =
 // o.regression_radius), the demodulated noisy values y_q by y_q ≈ βᵀ x_q with x_q = [1,
-// f_q − f_p] and f = (albedo, normal, depth relative to p's, coverage, screen offset / r):
+// f_q − f_p] and f = (albedo, normal, depth relative to p's, coverage, screen offset / r,
+// direct-light visibility):
 // NFOR's eq. 5 with ridge o.regression_ridge on the feature columns, solved in double
 // precision. The weights w_pq compare the luminance of `guide_signal` (an independent or much
 // smoother estimate, e.g. the à-trous output) at p and q against its noise

@@ -5,6 +5,7 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <thread>
 
 #include "core/check.h"
@@ -152,18 +153,38 @@ std::vector<Color> Denoise(const Film& film, const DenoiseOptions& o) {
   }
   if (!(o.regression_radius >= 1 && o.regression_radius <= 16 && o.regression_stride >= 1 &&
         o.regression_stride <= o.regression_radius && o.regression_bandwidth > 0 &&
-        o.regression_tolerance >= 0 && o.regression_ridge > 0 && o.blend_radius >= 0)) {
+        o.regression_tolerance >= 0 && o.regression_ridge > 0 && o.blend_radius >= 0 &&
+        o.visibility_radius >= 0 && o.visibility_radius <= 16 && o.visibility_range > 0)) {
     throw Error(
         "denoise: the regression needs a radius in [1, 16], a stride in [1, radius], a positive "
-        "bandwidth and ridge, a non-negative tolerance and blend radius");
+        "bandwidth and ridge, a non-negative tolerance and blend radius, a visibility radius in "
+        "[0, 16] and a positive visibility range");
   }
   const size_t n = film.beauty.size();
   PH_CHECK(film.variance.size() == n && film.albedo.size() == n && film.depth.size() == n);
   int threads = o.threads > 0 ? o.threads : static_cast<int>(std::thread::hardware_concurrency());
   threads = std::clamp(threads, 1, std::max(1, film.height));
 
-  const std::vector<Guide> guide = denoise::MakeGuides(film);
+  std::vector<Guide> guide = denoise::MakeGuides(film);
   if (o.regression && film.beauty_even.size() == n && film.beauty_odd.size() == n) {
+    std::vector<float> visibility(n, 0);
+    if (o.visibility_feature && film.visibility.size() == n) {
+      // The variance of the mean of n binary samples under a uniform prior on the fraction
+      // (the posterior's, so that n agreeing samples do not read as exact); a film without
+      // sample counts is taken as exact.
+      std::vector<float> v(n), var(n, 0);
+      for (size_t i = 0; i < n; ++i) {
+        v[i] = std::isfinite(film.visibility[i]) ? std::clamp(film.visibility[i], 0.0f, 1.0f) : 0;
+        const float s = film.sample_count.size() == n ? film.sample_count[i] : 0;
+        if (!(s > 0 && s < 1e30f)) continue;
+        const float m = (v[i] * s + 1) / (s + 2);
+        var[i] = m * (1 - m) / (s + 3);
+      }
+      visibility = denoise::SmoothOnSurfaces(film, guide, v, var, o.visibility_range,
+                                             o.visibility_radius, o, threads);
+    }
+    for (size_t i = 0; i < n; ++i)
+      guide[i].visibility = visibility[i];
     return DenoiseHalves(film, guide, o, threads);
   }
   Demodulated d = denoise::Demodulate(guide, film.beauty, film.variance, 1);

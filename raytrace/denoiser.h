@@ -43,7 +43,18 @@ struct DenoiseOptions {
   float regression_tolerance = 0.2f;  // guide differences relative to its luminance
   float regression_ridge = 1e-4f;     // λ, per unit of the summed weights
   int blend_radius = 4;               // s: the blend is fitted in windows of (2s + 1)² pixels
-  int threads = 0;                    // 0: all cores; the result does not depend on it
+  // The regression's visibility feature (Film::visibility, NFOR's fourth feature), smoothed
+  // first along the surfaces over (2 visibility_radius + 1)² pixels, stopping at steps of
+  // more than visibility_range standard deviations of its binomial noise (SmoothOnSurfaces in
+  // denoise_atrous.h). The raw feature is the mean of the same samples as the beauty, so its
+  // noise is the beauty's and the fit reproduces it (relMSE +28% on the denoise benchmark's
+  // adaptive 0.10 film); smoothed over 5×5 it gives −3% (a 1024-spp feature −8%). A range of
+  // a few deviations keeps that noise (+15% at 2): the steps it stops are those of features
+  // nearly free of noise, such as synthetic or high-spp films.
+  bool visibility_feature = true;
+  int visibility_radius = 2;
+  float visibility_range = 16;
+  int threads = 0;  // 0: all cores; the result does not depend on it
 };
 
 // The à-trous parameters for films of a few samples a pixel (fewer than 8, e.g. the preview's
@@ -54,9 +65,9 @@ struct DenoiseOptions {
 DenoiseOptions FewSampleDenoiseOptions();
 
 // Returns the denoised beauty (linear RGB, rows from the top, film.width × film.height).
-// Reads film.beauty, variance, albedo, normal, depth, coverage and the half buffers when
-// present; pixels that saw nothing (depth 0 and a zero normal) are filtered only with each
-// other. Throws ph::Error on bad options.
+// Reads film.beauty, variance, albedo, normal, depth, coverage, and the half buffers and
+// visibility when present; pixels that saw nothing (depth 0 and a zero normal) are filtered only
+// with each other. Throws ph::Error on bad options.
 std::vector<Color> Denoise(const Film& film, const DenoiseOptions& options = {});
 
 }  // namespace ph::raytrace

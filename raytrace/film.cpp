@@ -75,6 +75,7 @@ Film::Film(int w, int h) : width(w), height(h) {
   variance.assign(n, Color(0));
   sample_count.assign(n, 0);
   coverage.assign(n, 0);
+  visibility.assign(n, 0);
 }
 
 }  // namespace ph::raytrace

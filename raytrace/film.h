@@ -41,7 +41,10 @@ class Filter {
 // samples the pixel took (adaptive sampling varies it), `coverage` the fraction of them whose
 // camera ray hit a surface (1 inside an object, 0 on the background). `denoised` is empty until a
 // denoiser fills it (raytrace/denoiser.h); WriteExr then writes it as R, G, B and the raw beauty as
-// raw.R/G/B.
+// raw.R/G/B. `visibility` is the mean over the pixel's samples of the first hit's light sample
+// reaching its light unoccluded (1) or not (0: blocked, the light behind the surface, a
+// specular hit, no hit): the direct-light visibility feature of Bitterli et al. 2016, §5.1,
+// which explains shadow edges to the denoiser; written as visibility.Y.
 struct Film {
   int width = 0, height = 0;
   std::vector<Color> beauty, albedo, normal;
@@ -49,6 +52,7 @@ struct Film {
   std::vector<Color> variance;
   std::vector<float> sample_count;
   std::vector<float> coverage;
+  std::vector<float> visibility;
   std::vector<Color> denoised;
   // The means of each pixel's even- and odd-numbered samples: two independent half-sample
   // estimates of the beauty (linear RGB), for the denoiser's cross-validation (Bitterli et al.

@@ -47,12 +47,14 @@ void WriteExr(const std::string& path, const Film& film, const ExrMetadata& meta
   // With a denoised beauty, R, G, B is the denoised one and raw.R/G/B the path tracer's.
   const bool denoised = film.denoised.size() == film.beauty.size();
   const bool variance = film.variance.size() == film.beauty.size();
-  const int nc = 12 + (variance ? 3 : 0) + (denoised ? 3 : 0);
+  const bool visibility = film.visibility.size() == film.beauty.size();
+  const int nc = 12 + (variance ? 3 : 0) + (visibility ? 1 : 0) + (denoised ? 3 : 0);
   OIIO::ImageSpec spec(film.width, film.height, nc, OIIO::TypeDesc::FLOAT);
   spec.channelnames = {"R",   "G",   "B",   "albedo.R", "albedo.G",  "albedo.B",
                        "N.X", "N.Y", "N.Z", "depth.Z",  "id.object", "id.material"};
   auto& names = spec.channelnames;
   if (variance) names.insert(names.end(), {"variance.R", "variance.G", "variance.B"});
+  if (visibility) names.push_back("visibility.Y");
   if (denoised) names.insert(names.end(), {"raw.R", "raw.G", "raw.B"});
   spec.channelformats.assign(nc, OIIO::TypeDesc::FLOAT);
   for (int c = 0; c < 3; ++c)
@@ -119,6 +121,7 @@ void WriteExr(const std::string& path, const Film& film, const ExrMetadata& meta
       for (int c = 0; c < 3; ++c)
         px[k++] = film.variance[i][c];
     }
+    if (visibility) px[k++] = film.visibility[i];
     if (denoised) {
       for (int c = 0; c < 3; ++c)
         px[k++] = std::min(film.beauty[i][c], 65000.0f);

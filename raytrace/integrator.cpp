@@ -2,6 +2,7 @@
 #include "raytrace/integrator.h"
 
 #include <limits>
+#include <utility>
 
 #include "raytrace/subsurface.h"
 
@@ -52,6 +53,8 @@ Color TracePath(const Scene& scene, Ray ray, Sampler& sampler, const PathOptions
   bool specular = true;
   float prev_pdf = 0;
   Vec3 prev_p;
+  // The first light sample of the first hit is still to be recorded in first->visibility.
+  bool record_visibility = first != nullptr;
 
   for (int segments = 1;; ++segments) {
     // Find the nearest surface or analytic light along the ray.
@@ -96,6 +99,7 @@ Color TracePath(const Scene& scene, Ray ray, Sampler& sampler, const PathOptions
     }
     // Next-event estimation: one light, chosen uniformly, MIS-weighted against the BSDF.
     auto add_direct = [&](const Bsdf& b, const SurfaceHit& at, const Vec3& wo_at) {
+      const bool record = std::exchange(record_visibility, false) && segments == 1;
       if (b.IsSpecular() || num_lights == 0) return;
       const int li = std::min(static_cast<int>(sampler.Get1D() * num_lights), num_lights - 1);
       const Light& light = *lights[li];
@@ -109,6 +113,7 @@ Color TracePath(const Scene& scene, Ray ray, Sampler& sampler, const PathOptions
       const Ray shadow{OffsetRayOrigin(at.p, at.ng, ls->wi), ls->wi, tmax, ray.time};
       ++local.shadow;
       if (ShadowBlocked(scene, shadow, li)) return;
+      if (record) first->visibility = 1;
       const float light_pdf = select_pdf * ls->pdf;
       const float w = ls->delta ? 1 : PowerHeuristic(light_pdf, bsdf_pdf);
       radiance += beta * f * ls->L * (w / light_pdf);

@@ -23,6 +23,9 @@ struct FirstHit {
   Color albedo;
   int object = -1;
   int material = -1;
+  // 1 when the first hit's light sample reached its light unoccluded, else 0 (the
+  // denoiser's visibility feature; see Film::visibility).
+  float visibility = 0;
 };
 
 // Rays traced, for the benchmark's rays-per-second figure.

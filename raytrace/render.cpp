@@ -23,6 +23,7 @@ struct alignas(64) TileWork {
 struct PixelSums {
   Color sum{0}, sum_sq{0}, albedo{0}, normal{0};
   double depth = 0;
+  float visibility = 0;
   int hits = 0, samples = 0;
   int object = -1, material = -1;
   // Sums and counts of the even- and odd-numbered samples (the film's two half buffers).
@@ -60,6 +61,7 @@ void SamplePixel(const Scene& scene, const Camera& camera, const Filter& filter,
       p->albedo += first.albedo;
       p->normal += first.normal;
       p->depth += camera.ViewDepth(first.p);
+      p->visibility += first.visibility;
       ++p->hits;
       if (p->object < 0) {
         p->object = first.object;
@@ -85,6 +87,7 @@ void Resolve(const PixelSums& p, size_t idx, Film* film) {
       p.samples > 1 ? Max(p.sum_sq - p.sum * p.sum * inv, Color(0)) * (inv / (n - 1)) : Color(0);
   film->sample_count[idx] = n;
   film->coverage[idx] = static_cast<float>(p.hits) * inv;
+  film->visibility[idx] = p.visibility * inv;
   for (int h = 0; h < 2; ++h) {
     std::vector<Color>& half = h == 0 ? film->beauty_even : film->beauty_odd;
     half[idx] = p.half_samples[h] > 0 ? p.half_sum[h] / static_cast<float>(p.half_samples[h])

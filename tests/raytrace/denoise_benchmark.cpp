@@ -233,6 +233,7 @@ void Stages(const Film& film, const std::vector<Color>& ref, const Setup& s) {
     f.normal = hi.normal;
     f.depth = hi.depth;
     f.coverage = hi.coverage;
+    f.visibility = hi.visibility;
     Report("  stage: denoised with 1024-spp AOVs", Denoise(f, o), ref, s, 0, 0);
     auto out = Denoise(film, o);
     const auto g_lo = denoise::MakeGuides(film), g_hi = denoise::MakeGuides(f);
@@ -240,6 +241,16 @@ void Stages(const Film& film, const std::vector<Color>& ref, const Setup& s) {
       out[i] = out[i] * g_hi[i].demod / g_lo[i].demod;
     Report("  stage: remodulated by 1024-spp AOVs", out, ref, s, 0, 0);
   }
+}
+
+// The denoiser without the visibility feature (the film's visibility AOV left out), to
+// measure what the feature gives.
+void ReportWithoutVisibility(const char* name, Film film, const std::vector<Color>& ref,
+                             const Setup& s, double mean_spp) {
+  film.visibility.clear();
+  const std::clock_t cpu = std::clock();
+  const auto out = Denoise(film, Tuned());  // as with DenoiseOptions::visibility_feature false
+  Report(name, out, ref, s, CpuSeconds(cpu), mean_spp);
 }
 
 void WritePreview(const Setup& s, const std::string& name, const std::vector<Color>& img) {
@@ -269,6 +280,7 @@ Film RenderIndependentHalves(const Scene& scene, const Camera& camera, const Set
     const float ca = a.coverage[i], cb = b.coverage[i];
     film.depth[i] = ca + cb > 0 ? (ca * a.depth[i] + cb * b.depth[i]) / (ca + cb) : 0.0f;
     film.coverage[i] = 0.5f * (ca + cb);
+    film.visibility[i] = 0.5f * (a.visibility[i] + b.visibility[i]);
     film.sample_count[i] = a.sample_count[i] + b.sample_count[i];
   }
   stats->mean_spp = 2 * std::max(1, spp / 2);
@@ -447,6 +459,7 @@ int Main(int argc, char** argv) {
     film.denoised = Denoise(film, Tuned());
     Report(("raw " + std::to_string(spp) + " spp + denoised").c_str(), film.denoised, ref, s,
            CpuSeconds(cpu), st.mean_spp);
+    ReportWithoutVisibility("  (denoised without visibility)", film, ref, s, st.mean_spp);
     if (std::getenv("PH_STAGES")) Stages(film, ref, s);
     WritePreview(s, "denoised_" + std::to_string(spp), film.denoised);
   }
@@ -469,6 +482,7 @@ int Main(int argc, char** argv) {
     film.denoised = Denoise(film, Tuned());
     std::snprintf(name, sizeof name, "adaptive %.2f + denoised", target);
     Report(name, film.denoised, ref, s, CpuSeconds(cpu), st.mean_spp);
+    ReportWithoutVisibility("  (denoised without visibility)", film, ref, s, st.mean_spp);
     if (std::getenv("PH_STAGES")) Stages(film, ref, s);
     std::snprintf(name, sizeof name, "adaptive_%.2f_denoised", target);
     WritePreview(s, name, film.denoised);

@@ -6,6 +6,7 @@
 
 #include <unistd.h>
 
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <functional>
@@ -233,6 +234,38 @@ TEST(Denoiser, TheRegressionRecoversAHalfCoveredSilhouette) {
   EXPECT_LT(after, before / 4) << before / kSize << " -> " << after / kSize;
 }
 
+TEST(Denoiser, TheVisibilityFeatureKeepsAThinShadow) {
+  // A shadow 2 pixels wide across a flat plane (the shadow of a thin rod): light 1, 0.5 in
+  // the shadow, where the visibility AOV is 0.5. Albedo, normal and depth do not see it.
+  auto shadow = [](int x, int) { return x == 31 || x == 32; };
+  // No sample counts: the feature is taken as exact, and the prefilter keeps its step.
+  Synthetic s =
+      Make([](int, int) { return Color(0.5f); },
+           [&](int x, int y) { return Color(shadow(x, y) ? 0.5f : 1.0f); }, kUp, 0.05f, true);
+  for (int y = 0; y < kSize; ++y) {
+    for (int x = 0; x < kSize; ++x)
+      s.film.visibility[s.film.Index(x, y)] = shadow(x, y) ? 0.5f : 1.0f;
+  }
+  auto shadow_error = [&](const std::vector<Color>& img) {
+    double e = 0;
+    for (int y = 0; y < kSize; ++y) {
+      for (const int x : {31, 32}) {
+        const size_t i = s.film.Index(x, y);
+        e += (img[i].x - s.truth[i].x) * (img[i].x - s.truth[i].x);
+      }
+    }
+    return e / (2 * kSize);
+  };
+  DenoiseOptions without;
+  without.visibility_feature = false;
+  const double before = shadow_error(s.film.beauty);
+  const double with = shadow_error(Denoise(s.film)), no = shadow_error(Denoise(s.film, without));
+  std::printf("shadow MSE: noisy %.3g, without the feature %.3g, with it %.3g\n", before, no, with);
+  // Measured: 0.00214 noisy, 0.00060 without the feature, 0.00036 with it.
+  EXPECT_LT(with, 0.7 * no);
+  EXPECT_LT(with, before / 5);
+}
+
 TEST(Denoiser, SameBytesAtAnyThreadCountAndNoNaN) {
   for (const bool halves : kPaths) {
     SCOPED_TRACE(halves ? "half buffers" : "beauty alone");
@@ -253,6 +286,8 @@ TEST(Denoiser, SameBytesAtAnyThreadCountAndNoNaN) {
       s.film.variance[s.film.Index(7, 5)] = Color(std::nanf(""));
     }
     s.film.albedo[s.film.Index(9, 9)] = Color(0);
+    for (size_t i = 0; i < s.film.visibility.size(); ++i)
+      s.film.visibility[i] = static_cast<float>(i % 7) / 6;
     DenoiseOptions one, two;
     one.threads = 1;
     two.threads = 2;
@@ -339,6 +374,12 @@ TEST(Denoiser, BadOptionsAreErrors) {
   EXPECT_THROW(Denoise(film, o), Error);
   o = {};
   o.regression_ridge = 0;
+  EXPECT_THROW(Denoise(film, o), Error);
+  o = {};
+  o.visibility_radius = -1;
+  EXPECT_THROW(Denoise(film, o), Error);
+  o = {};
+  o.visibility_range = 0;
   EXPECT_THROW(Denoise(film, o), Error);
 }
 

@@ -67,6 +67,7 @@ TEST(ImageIo, ExrHasLayersTypesAndMetadata) {
   EXPECT_EQ(channels["albedo.R"], OIIO::TypeDesc::FLOAT);
   EXPECT_EQ(channels["N.Y"], OIIO::TypeDesc::FLOAT);
   EXPECT_EQ(channels["depth.Z"], OIIO::TypeDesc::FLOAT);
+  EXPECT_EQ(channels["visibility.Y"], OIIO::TypeDesc::FLOAT);
   EXPECT_EQ(channels.count("id.object"), 1u);
   EXPECT_EQ(spec.get_int_attribute("pianohands:spp"), 64);
   EXPECT_EQ(spec.get_int_attribute("pianohands:seed"), 9);

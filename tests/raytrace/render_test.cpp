@@ -8,6 +8,7 @@
 #include <cstring>
 
 #include "core/error.h"
+#include "raytrace/sampler.h"
 #include "tests/raytrace/test_scenes.h"
 
 namespace ph::raytrace {
@@ -132,6 +133,102 @@ TEST(Analytic, DiffusePlaneUnderADistantLight) {
   }
 }
 
+// The visibility AOV of a grey floor under a distant cone light straight above (half-angle
+// 0.1 rad), seen from 0.5 m above the point (x, 0, 0) through a 1° field of view, with a
+// slab at height 1 m over x < 0 when `blocked`.
+Film FloorVisibility(bool blocked, float x) {
+  Scene scene;
+  MaterialParams grey;
+  grey.name = "grey";
+  grey.base_color = Color(0.5f);
+  const int m = scene.AddMaterial(Material(grey));
+  scene.AddMesh(MakeFloor(100, 0, m));
+  if (blocked) scene.AddMesh(testing::MakeBox({-50, 1, -50}, {0, 1.01f, 50}, m));
+  scene.AddLight(MakeDistantLight({0, 1, 0}, 0.1f, Color(1)));
+  scene.Commit();
+  CameraParams cp;
+  cp.eye = {x, 0.5f, 1e-3f};
+  cp.look_at = {x, 0, 0};
+  cp.fov_y_deg = 1;
+  RenderOptions o = Small(4, 256);
+  o.path.max_depth = 2;
+  RenderStats stats;
+  const Film film = Render(scene, Camera(cp, 4, 4), o, &stats);
+  EXPECT_EQ(stats.non_finite, 0u);
+  return film;
+}
+
+double MeanVisibility(const Film& film) {
+  double s = 0;
+  for (const float v : film.visibility) {
+    EXPECT_TRUE(v >= 0 && v <= 1) << v;
+    s += v;
+  }
+  return s / film.visibility.size();
+}
+
+TEST(Visibility, OneOnAnUnshadowedPlane) {
+  const Film film = FloorVisibility(false, 0);
+  for (const float v : film.visibility)
+    EXPECT_EQ(v, 1);
+}
+
+TEST(Visibility, TheFractionOfTheLightsConeAHalfPlaneLeaves) {
+  // A point at distance d beside the slab's edge, 1 m below it, sees the directions of the
+  // cone (uniform in solid angle) with tan θ cos φ > −d unblocked: all of them at d ≥ tan
+  // 0.1, half at d = 0. The view spans ±4 mm about the point, where the fraction is linear.
+  auto expected = [](double d) {
+    // ∫ over the cone of [tan θ cos φ > −d] dω / ∫ dω, by the midpoint rule in cos θ and φ.
+    constexpr int kN = 2000;
+    const double cos_max = std::cos(0.1);
+    int seen = 0;
+    for (int i = 0; i < kN; ++i) {
+      const double c = 1 - (i + 0.5) / kN * (1 - cos_max);
+      const double t = std::sqrt(1 - c * c) / c;
+      for (int j = 0; j < kN; ++j)
+        seen += t * std::cos(2 * kPi * (j + 0.5) / kN) > -d;
+    }
+    return static_cast<double>(seen) / (static_cast<double>(kN) * kN);
+  };
+  EXPECT_NEAR(expected(0), 0.5, 1e-3);
+  for (const float x : {0.0f, 0.03f, 0.06f, -0.03f}) {
+    const Film film = FloorVisibility(true, x);
+    // 4096 binary samples: a standard error of at most 0.008.
+    EXPECT_NEAR(MeanVisibility(film), expected(x), 0.03) << x;
+  }
+  // Deep in the shadow, nothing.
+  EXPECT_EQ(MeanVisibility(FloorVisibility(true, -0.2f)), 0);
+}
+
+TEST(Visibility, RecordingTheAovsLeavesTheRadianceBitForBit) {
+  // The first hit's AOVs (visibility among them) only read the path: traced with and without
+  // a FirstHit, every camera ray of the Cornell box returns the same bits and the same rays.
+  Scene scene;
+  testing::LoadCornellBox(&scene);
+  scene.Commit();
+  const Camera camera(testing::CornellCamera(), 16, 16);
+  int seen = 0;
+  for (int y = 0; y < 16; ++y) {
+    for (int x = 0; x < 16; ++x) {
+      Color l[2];
+      RayCounts counts[2];
+      FirstHit first;
+      for (int with = 0; with < 2; ++with) {
+        Sampler sampler(3, 0);
+        sampler.StartPixelSample(x, y, 0);
+        const Ray ray = camera.GenerateRay({x + 0.5f, y + 0.5f}, {0.5f, 0.5f});
+        l[with] =
+            TracePath(scene, ray, sampler, PathOptions{}, with ? &first : nullptr, &counts[with]);
+      }
+      EXPECT_EQ(std::memcmp(&l[0], &l[1], sizeof(Color)), 0) << x << ", " << y;
+      EXPECT_EQ(counts[0].shadow, counts[1].shadow);
+      EXPECT_EQ(counts[0].extension, counts[1].extension);
+      seen += first.visibility > 0;
+    }
+  }
+  EXPECT_GT(seen, 0);  // and the light was seen from some first hits
+}
+
 // Irradiance from a uniformly bright polygon at a point with normal n (Lambert's formula).
 double PolygonIrradiance(const std::vector<Vec3>& verts, const Vec3& p, const Vec3& n,
                          double radiance) {
@@ -199,7 +296,9 @@ Film CornellFilm(int threads, uint32_t seed) {
 bool SameBytes(const Film& a, const Film& b) {
   return std::memcmp(a.beauty.data(), b.beauty.data(), a.beauty.size() * sizeof(Color)) == 0 &&
          std::memcmp(a.depth.data(), b.depth.data(), a.depth.size() * sizeof(float)) == 0 &&
-         std::memcmp(a.normal.data(), b.normal.data(), a.normal.size() * sizeof(Color)) == 0;
+         std::memcmp(a.normal.data(), b.normal.data(), a.normal.size() * sizeof(Color)) == 0 &&
+         std::memcmp(a.visibility.data(), b.visibility.data(),
+                     a.visibility.size() * sizeof(float)) == 0;
 }
 
 TEST(Determinism, SameBytesAcrossRunsAndThreadCounts) {
