@@ -29,9 +29,10 @@ constexpr std::pair<const char*, MaterialKind> kMaterialKinds[] = {
     {"dielectric", MaterialKind::kDielectric}, {"thin-dielectric", MaterialKind::kThinDielectric},
     {"coated", MaterialKind::kCoated},         {"skin", MaterialKind::kSkin}};
 constexpr std::pair<const char*, TextureSpec::Kind> kTextureKinds[] = {
-    {"none", TextureSpec::Kind::kNone}, {"noise", TextureSpec::Kind::kNoise},
-    {"wood", TextureSpec::Kind::kWood}, {"image", TextureSpec::Kind::kImage},
-    {"skin", TextureSpec::Kind::kSkin}, {"nail", TextureSpec::Kind::kNail}};
+    {"none", TextureSpec::Kind::kNone},  {"noise", TextureSpec::Kind::kNoise},
+    {"wood", TextureSpec::Kind::kWood},  {"image", TextureSpec::Kind::kImage},
+    {"skin", TextureSpec::Kind::kSkin},  {"nail", TextureSpec::Kind::kNail},
+    {"cloth", TextureSpec::Kind::kCloth}};
 
 SourceLocation Where(const toml::source_region& region, const std::string& file) {
   return {file, static_cast<int>(region.begin.line), static_cast<int>(region.begin.column)};
@@ -263,6 +264,15 @@ void VisitTexture(Io& io, T& t) {
       io.Number("lunula_end", &t.lunula_end, 0, 1);
       io.Number("free_edge_start", &t.free_edge_start, 0, 1);
       break;
+    case TextureSpec::Kind::kCloth:
+      io.Triple("light", &t.a, 0, 1);
+      io.Triple("dark", &t.b, 0, 1);
+      io.Number("thread_pitch_m", &t.thread_pitch_m, kLength, 0.05);
+      io.Number("weave_depth", &t.weave_depth, 0, 1);
+      io.Number("heather", &t.heather, 0, 1);
+      io.Number("frequency_per_m", &t.frequency_per_m, 1e-3, 1e6);
+      io.Integer("octaves", &t.octaves, 1, 12);
+      break;
   }
 }
 
@@ -320,12 +330,26 @@ void VisitPiano(Io& io, T& p) {
   io.Number("desk_setback_m", &p.desk_setback_m, 0, 1);
   io.Number("leg_length_m", &p.leg_length_m, 0, 2);
   io.Number("leg_width_m", &p.leg_width_m, kLength, 0.5);
+  io.Bool("strings", &p.strings);
+  io.Number("string_height_m", &p.string_height_m, kLength, 0.5);
+  io.Number("steel_diameter_m", &p.steel_diameter_m, kLength, 0.01);
+  io.Number("wound_diameter_m", &p.wound_diameter_m, kLength, 0.02);
+  io.Integer("lowest_bichord_pitch", &p.lowest_bichord_pitch, 21, 109);
+  io.Integer("lowest_trichord_pitch", &p.lowest_trichord_pitch, 21, 109);
+  io.Number("pin_setback_m", &p.pin_setback_m, kLength, 1);
+  io.Number("pin_diameter_m", &p.pin_diameter_m, kLength, 0.02);
+  io.Number("pin_height_m", &p.pin_height_m, kLength, 0.2);
+  io.Number("damper_setback_m", &p.damper_setback_m, kLength, 2);
+  io.Integer("highest_damped_pitch", &p.highest_damped_pitch, 20, 108);
   io.Table("ivory", [&](auto& t) { VisitMaterial(t, p.ivory); });
   io.Table("ebony", [&](auto& t) { VisitMaterial(t, p.ebony); });
   io.Table("lacquer", [&](auto& t) { VisitMaterial(t, p.lacquer); });
   io.Table("felt", [&](auto& t) { VisitMaterial(t, p.felt); });
   io.Table("key_bed", [&](auto& t) { VisitMaterial(t, p.key_bed); });
   io.Table("plate", [&](auto& t) { VisitMaterial(t, p.plate); });
+  io.Table("steel", [&](auto& t) { VisitMaterial(t, p.steel); });
+  io.Table("copper", [&](auto& t) { VisitMaterial(t, p.copper); });
+  io.Table("damper", [&](auto& t) { VisitMaterial(t, p.damper); });
   io.Validate([&] { scene::ValidatePianoOptions(p); });
 }
 
@@ -374,6 +398,7 @@ void VisitPreset(Io& io, T& p) {
   io.Number("aperture_radius_m", &p.aperture_radius_m, 0, 0.1);
   io.Number("min_distance_m", &p.min_distance_m, 0, 100);
   io.Number("max_distance_m", &p.max_distance_m, 0, 100);
+  io.Number("reach_behind_m", &p.reach_behind_m, 0, 3);
   io.Validate([&] {
     if (p.max_distance_m < p.min_distance_m) throw Error("max_distance_m < min_distance_m");
   });

@@ -127,6 +127,46 @@ class NailTexture final : public Texture {
   float lunula_end_, free_edge_start_;
 };
 
+class ClothTexture final : public Texture {
+ public:
+  ClothTexture(const Color& light, const Color& dark, float pitch, float depth, float heather,
+               float freq, int octaves)
+      : light_(light),
+        dark_(dark),
+        pitch_(pitch),
+        depth_(depth),
+        heather_(heather),
+        freq_(freq),
+        octaves_(octaves) {}
+  Color Eval(const TextureContext& ctx) const override {
+    const float x = ctx.uv.x / pitch_, y = ctx.uv.y / pitch_;
+    const float fx = std::floor(x), fy = std::floor(y);
+    const int i = static_cast<int>(fx), j = static_cast<int>(fy);
+    // 2/2 twill: the warp thread i floats over two weft threads, then under two, one step
+    // further at each weft: diagonal wales.
+    const bool warp_on_top = (((i - j) % 4) + 4) % 4 < 2;
+    // Across the thread on top, a round yarn: bright on its crown, dark at its edges.
+    const float across = warp_on_top ? x - fx : y - fy;
+    const float crown = std::sqrt(std::sin(kPi * across));
+    const float shade = 1 - depth_ * (1 - crown);
+    // Slubs: each thread's yarn varies slowly along it (value noise on an integer lattice
+    // coordinate is independent per thread); blotches of heather over the cloth.
+    const float along = (warp_on_top ? ctx.uv.y : ctx.uv.x) * 0.3f * freq_;
+    const float slub = ValueNoise(
+        Vec3(static_cast<float>(warp_on_top ? i : j), along, warp_on_top ? 0.5f : 17.5f));
+    const float blotch =
+        Smoothstep(0.3f, 0.7f, Fbm(Vec3(ctx.uv.x, ctx.uv.y, 0.25f) * freq_, octaves_));
+    const float mix = std::clamp(
+        0.5f + 2 * heather_ * (0.6f * (slub - 0.5f) + 0.5f * (blotch - 0.5f)), 0.0f, 1.0f);
+    return shade * Lerp(mix, dark_, light_);
+  }
+
+ private:
+  Color light_, dark_;
+  float pitch_, depth_, heather_, freq_;
+  int octaves_;
+};
+
 float SrgbToLinear(float v) {
   return v <= 0.04045f ? v / 12.92f : std::pow((v + 0.055f) / 1.055f, 2.4f);
 }
@@ -216,6 +256,19 @@ std::shared_ptr<const Texture> MakeWoodTexture(const Color& light, const Color& 
                                                const Vec3& center, float ring_spacing_m) {
   if (!(ring_spacing_m > 0)) throw Error("wood texture: the ring spacing must be positive");
   return std::make_shared<WoodTexture>(light, dark, center, ring_spacing_m);
+}
+
+std::shared_ptr<const Texture> MakeClothTexture(const Color& light, const Color& dark,
+                                                float thread_pitch_m, float weave_depth,
+                                                float heather, float frequency_per_m, int octaves) {
+  if (!(thread_pitch_m > 0) || !(weave_depth >= 0 && weave_depth <= 1) ||
+      !(heather >= 0 && heather <= 1) || !(frequency_per_m > 0) || octaves < 1) {
+    throw Error(
+        "cloth texture: needs thread_pitch_m > 0, weave_depth and heather in [0, 1], a positive "
+        "frequency and at least one octave");
+  }
+  return std::make_shared<ClothTexture>(light, dark, thread_pitch_m, weave_depth, heather,
+                                        frequency_per_m, octaves);
 }
 
 std::shared_ptr<const Texture> MakeSkinTexture(const Color& base, const Color& flushed,

@@ -55,6 +55,18 @@ std::shared_ptr<const Texture> MakeNailTexture(const Color& bed, const Color& fr
                                                const Color& lunula, float lunula_end,
                                                float free_edge_start);
 
+// Cloth whose uv are metres of cloth (scene/look.h's SleeveCoordinates, baked on the rest mesh):
+// a 2/2 twill of threads `thread_pitch_m` apart, warp along v and weft along u, each thread
+// rounded so that the weave darkens toward the gaps between threads by up to weave_depth (0..1):
+// the yarn's colour times a shade in [1 − weave_depth, 1], 1 on a thread's crown, 1 − weave_depth
+// at its edges. The yarn's colour lies between the darker yarn `dark` (at 0) and the lighter
+// `light` (at 1): half-way, moved by `heather` (0..1) times 1.2 (slub − ½) + (blotch − ½), each
+// thread's slubs and blotches of fractal noise at frequency_per_m (1/m, `octaves`) being in
+// [0, 1], clamped to [0, 1].
+std::shared_ptr<const Texture> MakeClothTexture(const Color& light, const Color& dark,
+                                                float thread_pitch_m, float weave_depth,
+                                                float heather, float frequency_per_m, int octaves);
+
 // Smooth 3-D value noise in [0, 1], deterministic.
 float ValueNoise(const Vec3& p);
 // Fractal sum of ValueNoise over octaves (each twice the frequency, half the weight), in [0, 1].

@@ -116,6 +116,7 @@ std::array<Eigen::Vector3d, 8> FramedBox(CameraPreset preset, const CameraRigOpt
   const double y0 = -0.5 * keyboard.options().white_height_m;
   y1 = std::max(y1, p.reach_above_m);
   z1 += p.reach_toward_player_m;
+  z0 -= p.reach_behind_m;
   std::array<Eigen::Vector3d, 8> corners;
   for (int i = 0; i < 8; ++i) {
     corners[i] = {i & 1 ? x1 : x0, i & 2 ? y1 : y0, i & 4 ? z1 : z0};

@@ -19,8 +19,9 @@ const CameraPresetOptions& PresetOptions(const CameraRigOptions& options, Camera
 
 // The box a preset frames, in K (m): the keys from `lowest_pitch` to `highest_pitch` widened by
 // options.margin_semitones (closeup-right: only the top closeup_span_semitones of the range),
-// from their fronts to the hinge, reaching the preset's reach_toward_player_m in front and
-// reach_above_m above the white tops. The eight corners, each (x, y, z).
+// from their fronts to the hinge, reaching the preset's reach_toward_player_m in front,
+// reach_behind_m behind the hinge and reach_above_m above the white tops. The eight corners, each
+// (x, y, z).
 std::array<Eigen::Vector3d, 8> FramedBox(CameraPreset preset, const CameraRigOptions& options,
                                          const solver::Keyboard& keyboard, int lowest_pitch,
                                          int highest_pitch);

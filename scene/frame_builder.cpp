@@ -118,6 +118,7 @@ void FrameBuilder::AddArm(const solver::ArmModel& model, Arm* arm) {
   raytrace::TriangleMesh sleeve_mesh = ToTriangleMesh(sleeve, sleeve_material, true);
   // Skin and nail detail baked on the rest meshes rides along as uv (scene/look.h).
   skin_mesh.uvs = SkinDetailCoordinates(skin, segments, options_.look.skin.texture);
+  sleeve_mesh.uvs = SleeveCoordinates(sleeve, segments, options_.look.sleeve.texture);
   if (!IsIdentity(options_.X_WK)) {
     ToWorld(options_.X_WK, &skin_mesh.positions, &skin_mesh.normals);
     ToWorld(options_.X_WK, &sleeve_mesh.positions, &sleeve_mesh.normals);

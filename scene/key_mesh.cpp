@@ -1,6 +1,8 @@
 // Swept rectilinear outlines with filleted top edges: keys and case boxes.
 #include "scene/key_mesh.h"
 
+#include <Eigen/Geometry>
+
 #include <cmath>
 #include <numeric>
 
@@ -245,6 +247,44 @@ raytrace::TriangleMesh BuildRoundedBox(const Eigen::Vector3d& min, const Eigen::
   const double r = std::min({bevel_m, 0.45 * (max.x() - min.x()), 0.45 * (max.z() - min.z())});
   return SweepOutline(outline, FilletProfile(min.y(), max.y(), r, segments, lean, min.y()),
                       material);
+}
+
+raytrace::TriangleMesh BuildRod(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double radius_m,
+                                int sides, int material) {
+  const Eigen::Vector3d d = b - a;
+  const double length = d.norm();
+  PH_CHECK(length > 0 && radius_m > 0 && sides >= 3);
+  std::vector<Eigen::Vector2d> loop(sides);
+  for (int k = 0; k < sides; ++k) {
+    // Counter-clockwise seen from +y: x = cos, z = −sin.
+    const double phi = 2 * M_PI * k / sides;
+    loop[k] = radius_m * Eigen::Vector2d(std::cos(phi), -std::sin(phi));
+  }
+  // Smooth across every corner of the polygon (each turns by 360° / sides).
+  raytrace::TriangleMesh rod = BuildPrism(loop, 0, length, material, 360.0 / sides + 1);
+  // The prism's y onto the segment: a right-handed basis (e1, y, e1 × y), e1 ⟂ the segment.
+  const Eigen::Vector3d y = d / length;
+  const Eigen::Vector3d e1 = y.unitOrthogonal();
+  const Eigen::Vector3d e3 = e1.cross(y);
+  raytrace::Transform X;
+  for (int r = 0; r < 3; ++r) {
+    X.m[r][0] = static_cast<float>(e1[r]);
+    X.m[r][1] = static_cast<float>(y[r]);
+    X.m[r][2] = static_cast<float>(e3[r]);
+    X.m[r][3] = static_cast<float>(a[r]);
+  }
+  TransformMesh(X, &rod);
+  return rod;
+}
+
+void AppendMesh(const raytrace::TriangleMesh& part, raytrace::TriangleMesh* into) {
+  if (into->positions.empty()) into->material = part.material;
+  PH_CHECK(into->material == part.material && part.normals.size() == part.positions.size());
+  const uint32_t base = static_cast<uint32_t>(into->positions.size());
+  into->positions.insert(into->positions.end(), part.positions.begin(), part.positions.end());
+  into->normals.insert(into->normals.end(), part.normals.begin(), part.normals.end());
+  for (uint32_t i : part.indices)
+    into->indices.push_back(base + i);
 }
 
 void TransformMesh(const raytrace::Transform& X, raytrace::TriangleMesh* mesh) {

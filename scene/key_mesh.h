@@ -67,6 +67,15 @@ raytrace::TriangleMesh BuildTub(const std::vector<Eigen::Vector2d>& outer,
                                 const std::vector<Eigen::Vector2d>& inner, double y0,
                                 double y_floor, double y1, int material, double crease_deg = 30);
 
+// A round rod of `radius_m` from a to b (m): a prism of `sides` (>= 3) walls about the segment,
+// shaded smoothly round, with flat ends. Closed; normals outward. A string, a tuning pin.
+raytrace::TriangleMesh BuildRod(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double radius_m,
+                                int sides, int material);
+
+// Appends `part` (positions, normals, triangles) to *into, which takes part's material when it
+// is empty: many small closed parts of one material as one mesh.
+void AppendMesh(const raytrace::TriangleMesh& part, raytrace::TriangleMesh* into);
+
 // Applies X (positions and normals) to a mesh in place.
 void TransformMesh(const raytrace::Transform& X, raytrace::TriangleMesh* mesh);
 

@@ -72,6 +72,42 @@ std::vector<raytrace::Vec2> NailCoordinates(const BodyMesh& nail, const BoneSegm
   return uv;
 }
 
+std::vector<raytrace::Vec2> SleeveCoordinates(const BodyMesh& sleeve,
+                                              const std::array<BoneSegment, kNumBones>& bones,
+                                              const TextureSpec& texture) {
+  if (texture.kind != TextureSpec::Kind::kCloth) return {};
+  // The arm's line: shoulder → elbow (the upper arm's segment) → wrist (the forearm's).
+  const BoneSegment& upper = bones[solver::kShoulderFlexion + 2];
+  const BoneSegment& fore = bones[solver::kForearmPronation];
+  const std::array<Eigen::Vector3d, 3> line = {upper.head, upper.tail, fore.tail};
+  const Eigen::Vector3d up(0, 1, 0);
+  std::vector<raytrace::Vec2> uv(sleeve.positions.size());
+  for (size_t i = 0; i < uv.size(); ++i) {
+    const Eigen::Vector3d p(sleeve.positions[i].x, sleeve.positions[i].y, sleeve.positions[i].z);
+    double best = 1e30, along = 0, around = 0, start = 0;
+    for (int s = 0; s < 2; ++s) {
+      const Eigen::Vector3d d = line[s + 1] - line[s];
+      const double length = d.norm();
+      if (!(length > 0)) continue;
+      const Eigen::Vector3d axis = d / length;
+      const double t = std::clamp((p - line[s]).dot(axis), 0.0, length);
+      const Eigen::Vector3d r = p - (line[s] + t * axis);
+      if (r.norm() < best) {
+        best = r.norm();
+        along = start + t;
+        // The angle from the arm's side (axis × up), mirrored: |angle| from 0 at that side to π
+        // at the other, continuous all round.
+        const Eigen::Vector3d side = axis.cross(up).normalized();
+        const Eigen::Vector3d top = side.cross(axis);
+        around = best * std::abs(std::atan2(r.dot(top), r.dot(side)));
+      }
+      start += length;
+    }
+    uv[i] = {static_cast<float>(around), static_cast<float>(along)};
+  }
+  return uv;
+}
+
 raytrace::MaterialParams MakeMaterialParams(const MaterialSpec& spec) {
   raytrace::MaterialParams p;
   p.name = spec.name;
@@ -80,6 +116,10 @@ raytrace::MaterialParams MakeMaterialParams(const MaterialSpec& spec) {
   p.roughness = spec.roughness;
   p.ior = spec.ior;
   p.emission = spec.emission;
+  if (spec.kind == MaterialKind::kConductor) {
+    p.conductor_eta = raytrace::EtaFromF0(spec.base_color);
+    p.conductor_k = raytrace::Color(0);
+  }
   const TextureSpec& t = spec.texture;
   switch (t.kind) {
     case TextureSpec::Kind::kNone:
@@ -122,6 +162,16 @@ raytrace::MaterialParams MakeMaterialParams(const MaterialSpec& spec) {
       p.base =
           raytrace::MakeNailTexture(spec.base_color, t.a, t.b, t.lunula_end, t.free_edge_start);
       break;
+    case TextureSpec::Kind::kCloth:
+      if (!(t.thread_pitch_m > 0) || !(t.frequency_per_m > 0) || t.octaves < 1 || t.octaves > 12 ||
+          !InUnit(t.weave_depth) || !InUnit(t.heather)) {
+        throw Error("material \"" + spec.name +
+                    "\": a cloth texture needs thread_pitch_m > 0, frequency_per_m > 0, 1..12 "
+                    "octaves and weave_depth and heather in [0, 1]");
+      }
+      p.base = raytrace::MakeClothTexture(t.a, t.b, t.thread_pitch_m, t.weave_depth, t.heather,
+                                          t.frequency_per_m, t.octaves);
+      break;
   }
   return p;
 }
@@ -135,6 +185,20 @@ void ValidatePianoOptions(const PianoOptions& o) {
         "the grand's case needs tail_width_m > 2 rim_thickness_m + 0.05 m, bentside_start_m "
         "+ 0.05 m and lid_front_m short of case_depth_m − tail_width_m / 2, and plate_depth_m "
         "in (0.02 m, case_height_m − case_bottom_m − 0.02 m)");
+  }
+  if (!o.strings) return;
+  // The pins' three rows span 36 mm, a damper's head is 30 mm long and 20 mm high, the bridge
+  // 20 mm long (scene/piano.cpp).
+  if (!(o.lowest_bichord_pitch <= o.lowest_trichord_pitch &&
+        o.damper_setback_m >= o.pin_setback_m + 0.06 &&
+        o.damper_setback_m + 0.03 <= o.bentside_start_m &&
+        o.pin_setback_m >= o.rim_thickness_m + 0.5 * o.pin_diameter_m &&
+        o.string_height_m + o.wound_diameter_m + 0.02 < o.plate_depth_m)) {
+    throw Error(
+        "the strings need lowest_bichord_pitch <= lowest_trichord_pitch, damper_setback_m at "
+        "least pin_setback_m + 0.06 m and at most bentside_start_m − 0.03 m, the pins behind "
+        "the rim's front, and string_height_m + wound_diameter_m + 0.02 m (a damper's head) "
+        "below plate_depth_m");
   }
 }
 
@@ -215,7 +279,7 @@ MaterialSpec KeyBedSpec() {
   return s;
 }
 
-// Gold paint on cast iron: a satin coat over a dark bronze-gold (the strings are not modelled).
+// Gold paint on cast iron: a satin coat over a dark bronze-gold.
 MaterialSpec PlateSpec() {
   MaterialSpec s;
   s.name = "plate";
@@ -257,12 +321,53 @@ MaterialSpec NailSpec() {
   return s;
 }
 
+// Navy wool twill: a heathered weave of two yarns under a very rough, weak coat (IOR 1.25, F0
+// about 1%) whose Fresnel rise gives the grazing sheen of fibres.
 MaterialSpec SleeveSpec() {
   MaterialSpec s;
   s.name = "sleeve";
-  s.kind = MaterialKind::kDiffuse;
+  s.kind = MaterialKind::kCoated;
   s.base_color = {0.035f, 0.045f, 0.075f};
-  s.roughness = 1;
+  s.texture.kind = TextureSpec::Kind::kCloth;
+  s.texture.a = {0.05f, 0.062f, 0.10f};
+  s.texture.b = {0.022f, 0.028f, 0.048f};
+  s.texture.thread_pitch_m = 0.0008f;
+  s.texture.weave_depth = 0.45f;
+  s.texture.heather = 0.5f;
+  s.texture.frequency_per_m = 150;
+  s.texture.octaves = 3;
+  s.roughness = 0.85f;
+  s.ior = 1.25f;
+  return s;
+}
+
+// Drawn steel (F0 of iron, a little brighter): tuning pins and the plain treble strings.
+MaterialSpec SteelSpec() {
+  MaterialSpec s;
+  s.name = "steel";
+  s.kind = MaterialKind::kConductor;
+  s.base_color = {0.58f, 0.58f, 0.58f};
+  s.roughness = 0.22f;
+  return s;
+}
+
+// The bass strings' copper winding (F0 of copper, dulled by age).
+MaterialSpec CopperSpec() {
+  MaterialSpec s;
+  s.name = "copper";
+  s.kind = MaterialKind::kConductor;
+  s.base_color = {0.80f, 0.52f, 0.38f};
+  s.roughness = 0.35f;
+  return s;
+}
+
+MaterialSpec DamperSpec() {
+  MaterialSpec s;
+  s.name = "damper";
+  s.kind = MaterialKind::kCoated;
+  s.base_color = {0.018f, 0.016f, 0.015f};
+  s.roughness = 0.45f;
+  s.ior = 1.5f;
   return s;
 }
 

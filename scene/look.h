@@ -15,19 +15,20 @@ namespace ph::scene {
 
 // A procedural or image texture for a material's base colour, described by value so that it
 // can be read from and written to TOML (raytrace textures are opaque).
-// kSkin and kNail read coordinates baked into the mesh's uv on the rest pose
-// (SkinDetailCoordinates, NailCoordinates), so that they stay on the skin as it moves; on another
-// mesh they see its uv or barycentrics.
+// kSkin, kNail and kCloth read coordinates baked into the mesh's uv on the rest pose
+// (SkinDetailCoordinates, NailCoordinates, SleeveCoordinates), so that they stay on the skin or
+// the cloth as it moves; on another mesh they see its uv or barycentrics.
 struct TextureSpec {
-  enum class Kind { kNone, kNoise, kWood, kImage, kSkin, kNail };
+  enum class Kind { kNone, kNoise, kWood, kImage, kSkin, kNail, kCloth };
   Kind kind = Kind::kNone;
   // noise: one end; wood: the early (light) wood; skin: the flushed colour of knuckles,
-  // fingertips and blotches; nail: the whitish free edge
+  // fingertips and blotches; nail: the whitish free edge; cloth: the lighter yarn
   raytrace::Color a{0.8f, 0.8f, 0.8f};
-  // noise: the other end; wood: the late (dark) wood; skin: the paler palm; nail: the lunula
+  // noise: the other end; wood: the late (dark) wood; skin: the paler palm; nail: the lunula;
+  // cloth: the darker yarn
   raytrace::Color b{0.6f, 0.6f, 0.6f};
-  float frequency_per_m = 300;     // noise, skin mottling: feature frequency, 1/m
-  int octaves = 3;                 // noise, skin mottling: octaves
+  float frequency_per_m = 300;     // noise, skin mottling, cloth heather: feature frequency, 1/m
+  int octaves = 3;                 // noise, skin mottling, cloth heather: octaves
   raytrace::Vec3 center{0, 0, 0};  // wood: a point on the ring axis (along x), W, m
   float ring_spacing_m = 0.002f;   // wood: distance between rings, m
   std::string path;                // image: the file (8-bit files are sRGB)
@@ -43,10 +44,17 @@ struct TextureSpec {
   // the cuticle
   float lunula_end = 0.15f;
   float free_edge_start = 0.86f;
+  // cloth: the weave's thread pitch (m), how far the crossings between threads darken toward
+  // the gaps (0..1), and the heather: how much each yarn and each blotch of frequency_per_m
+  // varies between the two yarn colours (0..1)
+  float thread_pitch_m = 0.0008f;
+  float weave_depth = 0.45f;
+  float heather = 0.5f;
 };
 
 // A material by value: what raytrace::MaterialParams holds, with the texture as a TextureSpec.
-// Colours linear Rec.709 in [0, 1]; emission W/(m²·sr).
+// Colours linear Rec.709 in [0, 1]; emission W/(m²·sr). For kConductor, base_color is the
+// metal's reflectance at normal incidence (F0), made an IOR by raytrace::EtaFromF0.
 struct MaterialSpec {
   std::string name;
   raytrace::MaterialKind kind = raytrace::MaterialKind::kDiffuse;
@@ -75,9 +83,12 @@ MaterialSpec LacquerSpec();  // case, fallboard, name board, cheek blocks, key s
 MaterialSpec FeltSpec();     // the red strip at the back of the keys
 MaterialSpec KeyBedSpec();   // the dark wood seen through the gaps between keys
 MaterialSpec PlateSpec();    // the gilded iron frame inside a grand's rim
+MaterialSpec SteelSpec();    // treble strings and tuning pins: drawn steel wire
+MaterialSpec CopperSpec();   // the bass strings' copper winding
+MaterialSpec DamperSpec();   // the damper heads over the strings: black felt on wood
 MaterialSpec SkinSpec();     // the hands' and forearms' skin slot
 MaterialSpec NailSpec();     // fingernails
-MaterialSpec SleeveSpec();   // the shirt sleeve and cuff
+MaterialSpec SleeveSpec();   // the sleeve and cuff: a navy twill with a soft sheen
 MaterialSpec FloorSpec();    // the studio floor
 
 // The skin slot without its subsurface walk, for quick previews: a coated diffuse material whose
@@ -100,6 +111,14 @@ std::vector<raytrace::Vec2> SkinDetailCoordinates(const BodyMesh& rest,
 // The coordinates a kNail texture reads on the rest-pose nail of a distal bone with segment
 // `bone` (K, m): u from 0 at the nail's proximal end to 1 at its free end, along the bone.
 std::vector<raytrace::Vec2> NailCoordinates(const BodyMesh& nail, const BoneSegment& bone);
+// The coordinates a kCloth texture reads on the rest-pose sleeve (K, m, at RestPose), in metres
+// of cloth: v along the arm (the arc length of the vertex's nearest point on the shoulder →
+// elbow → wrist line of `bones`), u around it (the distance from that line times the angle from
+// the arm's side, mirrored past the top and the bottom so that there is no seam: |angle|).
+// Empty for a texture of another kind.
+std::vector<raytrace::Vec2> SleeveCoordinates(const BodyMesh& sleeve,
+                                              const std::array<BoneSegment, kNumBones>& bones,
+                                              const TextureSpec& texture);
 
 // The piano's case and key shapes around solver::Keyboard's layout, all in frame K (m; y up,
 // the white key tops at y = 0, the front edge of the keys at z = 0, the hinge at z = −0.15).
@@ -167,6 +186,22 @@ struct PianoOptions {
   // Three legs from the case's bottom down this far (0: none), square of leg_width_m.
   double leg_length_m = 0.47;
   double leg_width_m = 0.09;
+  // The strings over the plate, one to three a key (single below lowest_bichord_pitch, three
+  // from lowest_trichord_pitch; the ones below that copper-wound), running from the tuning pins
+  // pin_setback_m behind the case's front back to the rim, string_height_m above the plate's
+  // top; the dampers' heads sit on them damper_setback_m behind the front, for the keys up to
+  // highest_damped_pitch. Diameters and the pins' size in m. false: the bare plate.
+  bool strings = true;
+  double string_height_m = 0.03;
+  double steel_diameter_m = 0.0011;
+  double wound_diameter_m = 0.0035;
+  int lowest_bichord_pitch = 29;
+  int lowest_trichord_pitch = 49;
+  double pin_setback_m = 0.085;
+  double pin_diameter_m = 0.005;
+  double pin_height_m = 0.034;
+  double damper_setback_m = 0.25;
+  int highest_damped_pitch = 88;
 
   MaterialSpec ivory = IvorySpec();
   MaterialSpec ebony = EbonySpec();
@@ -174,11 +209,16 @@ struct PianoOptions {
   MaterialSpec felt = FeltSpec();
   MaterialSpec key_bed = KeyBedSpec();
   MaterialSpec plate = PlateSpec();
+  MaterialSpec steel = SteelSpec();
+  MaterialSpec copper = CopperSpec();
+  MaterialSpec damper = DamperSpec();
 };
 
 // Throws ph::Error when the grand's case cannot be built from `options` (a tail wider than the
 // rim leaves, a bentside or lid starting behind the tail, a plate below the rim's bottom); the
-// tail no wider than the keyboard is checked where the keyboard is known (Piano).
+// tail no wider than the keyboard is checked where the keyboard is known (Piano); strings that
+// cannot be laid out (pitches out of order, the dampers in front of the pins or behind the
+// bentside's start, the dampers' heads above the rim).
 void ValidatePianoOptions(const PianoOptions& options);
 
 // A rectangular softbox: centre and the point it aims at, both in K relative to the keyboard
@@ -239,6 +279,9 @@ struct CameraPresetOptions {
   // whose sleeve ends must stay out of the picture).
   double min_distance_m = 0.5;
   double max_distance_m = 100;
+  // The box also reaches this far behind the keys' back ends (−z, m) at the white tops'
+  // height: a view that takes in the strings, the music desk and the open lid behind the hands.
+  double reach_behind_m = 0;
 };
 
 struct CameraRigOptions {
@@ -249,8 +292,8 @@ struct CameraRigOptions {
   // passes beside the picture instead of filling it (at 15° azimuth the right sleeve hid the
   // keys), in front of the shoulders so that they stay out of it.
   CameraPresetOptions player{40, 58, 45, 0.04, 0.10, 0.04, 0, 0.5, 0.56};
-  // From the treble end, low.
-  CameraPresetOptions side{72, 16, 30, 0.04, 0.10, 0.06, 0, 0.6, 100};
+  // From the treble end, low, taking in the strings, tuning pins and dampers behind the keys.
+  CameraPresetOptions side{66, 24, 30, 0.04, 0.10, 0.10, 0, 0.6, 100, 0.5};
   // The right hand's region, tighter.
   CameraPresetOptions closeup_right{22, 48, 30, 0.06, 0.10, 0.06, 0, 0.45, 100};
   // Semitones added below the lowest and above the highest used pitch (clamped to the 88).

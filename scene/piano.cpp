@@ -14,6 +14,18 @@ namespace {
 
 using raytrace::Transform;
 
+// The strings' bridge lies this far inside the rim's inside (m), and the outermost strings this
+// far from its sides at the front.
+constexpr double kBridgeInset = 0.04;
+constexpr double kStringSideMargin = 0.03;
+// Unison strings of a key lie this fraction of the key spacing apart (or 1.5 diameters for
+// thick ones); tuning pins stand in three staggered rows this far apart (m); a damper's head
+// is this high and long (m) and this fraction of the key spacing wide; the bridge this long.
+constexpr double kUnisonSpacing = 0.25;
+constexpr double kPinRowSpacing = 0.018;
+constexpr double kDamperHeight = 0.02, kDamperLength = 0.03, kDamperWidth = 0.84;
+constexpr double kBridgeLength = 0.02;
+
 // Two keys share a prototype when their outlines relative to their anchors and their heights
 // agree to this (m): far below a float's resolution at 1 m.
 constexpr double kSameShapeTolerance = 1e-7;
@@ -79,6 +91,11 @@ Piano::Piano(const solver::Keyboard& keyboard, const PianoOptions& options,
   felt_ = scene_->AddMaterial(raytrace::Material(MakeMaterialParams(options_.felt)));
   key_bed_ = scene_->AddMaterial(raytrace::Material(MakeMaterialParams(options_.key_bed)));
   plate_ = scene_->AddMaterial(raytrace::Material(MakeMaterialParams(options_.plate)));
+  if (options_.strings) {
+    steel_ = scene_->AddMaterial(raytrace::Material(MakeMaterialParams(options_.steel)));
+    copper_ = scene_->AddMaterial(raytrace::Material(MakeMaterialParams(options_.copper)));
+    damper_ = scene_->AddMaterial(raytrace::Material(MakeMaterialParams(options_.damper)));
+  }
   AddKeys();
   AddCase();
 }
@@ -204,6 +221,23 @@ void Piano::AddGrandBody(double z_front, double x_spine, double full_width, doub
   const double y_plate = y_top - o.plate_depth_m, y_floor = y_plate - 0.012;
   add(BuildTub(loop(0, 0), loop(rim, rim), o.case_bottom_m, y_floor, y_top, lacquer_));
   add(BuildPrism(loop(rim + 0.006, rim + 0.006), y_floor, y_plate, plate_));
+  if (o.strings) {
+    // Each string ends on the bridge, this far inside the rim's inside: at the tail's round for
+    // the bass half of the case, where the bentside crosses its line for the treble.
+    const double inset = rim + kBridgeInset;
+    auto string_end = [&](double x) {
+      const double r = r_tail - inset, dx = x - x_c;
+      if (dx <= r) return s_cap + std::sqrt(std::max(0.0, r * r - dx * dx));
+      double lo = o.bentside_start_m, hi = s_cap;  // width_at falls from lo to hi
+      for (int it = 0; it < 60; ++it) {
+        const double mid = 0.5 * (lo + hi);
+        (x_spine + width_at(mid) - inset > x ? lo : hi) = mid;
+      }
+      return lo;
+    };
+    const double margin = rim + kStringSideMargin;
+    AddStrings(z_front, x_spine + margin, x_spine + full_width - margin, y_plate, string_end);
+  }
 
   const float lid_rad = static_cast<float>(o.lid_angle_deg * M_PI / 180);
   {
@@ -246,6 +280,63 @@ void Piano::AddGrandBody(double z_front, double x_spine, double full_width, doub
       add(BuildRoundedBox(corner, V(corner.x() + lw, o.case_bottom_m, corner.z() + lw),
                           o.case_bevel_m, o.bevel_segments, lacquer_));
     }
+  }
+}
+
+void Piano::AddStrings(double z_front, double x0, double x1, double y_plate,
+                       const std::function<double(double)>& string_end) {
+  const PianoOptions& o = options_;
+  using V = Eigen::Vector3d;
+  const double pitch_x = (x1 - x0) / solver::kNumKeys;
+  const double y_string = y_plate + o.string_height_m;
+  raytrace::TriangleMesh steel, copper, pins, dampers, bridge;
+  int string_index = 0;
+  for (int n = 0; n < solver::kNumKeys; ++n) {
+    const int pitch = solver::kLowestPitch + n;
+    const int count = pitch < o.lowest_bichord_pitch ? 1 : pitch < o.lowest_trichord_pitch ? 2 : 3;
+    const bool wound = pitch < o.lowest_trichord_pitch;
+    // Wound strings thin from the lowest key up to the last wound one (to 60%).
+    const double t = wound ? double(o.lowest_trichord_pitch - 1 - pitch) /
+                                 std::max(1, o.lowest_trichord_pitch - 1 - solver::kLowestPitch)
+                           : 0;
+    const double radius = 0.5 * (wound ? o.wound_diameter_m * (0.6 + 0.4 * t) : o.steel_diameter_m);
+    const double spacing = std::max(kUnisonSpacing * pitch_x, 3 * radius);
+    const double x_key = x0 + (n + 0.5) * pitch_x;
+    // The key's strings share one end on the bridge: the nearest of theirs.
+    double s_end = 1e30;
+    for (int k = 0; k < count; ++k)
+      s_end = std::min(s_end, string_end(x_key + (k - 0.5 * (count - 1)) * spacing));
+    const double z_end = z_front - s_end;
+    for (int k = 0; k < count; ++k, ++string_index) {
+      const double x = x_key + (k - 0.5 * (count - 1)) * spacing;
+      const double z_pin = z_front - o.pin_setback_m - kPinRowSpacing * (string_index % 3);
+      AppendMesh(BuildRod(V(x, y_plate - 0.002, z_pin), V(x, y_plate + o.pin_height_m, z_pin),
+                          0.5 * o.pin_diameter_m, 8, steel_),
+                 &pins);
+      AppendMesh(BuildRod(V(x, y_string, z_pin), V(x, y_string, z_end), radius, 6,
+                          wound ? copper_ : steel_),
+                 wound ? &copper : &steel);
+    }
+    // The bridge under the strings' ends, and the damper's head resting on them.
+    AppendMesh(
+        BuildRoundedBox(V(x_key - 0.5 * pitch_x, y_plate - 0.002, z_end - 0.5 * kBridgeLength),
+                        V(x_key + 0.5 * pitch_x, y_string - radius, z_end + 0.5 * kBridgeLength), 0,
+                        1, key_bed_),
+        &bridge);
+    if (pitch <= o.highest_damped_pitch) {
+      const double hw = 0.5 * kDamperWidth * pitch_x, z = z_front - o.damper_setback_m;
+      AppendMesh(
+          BuildRoundedBox(V(x_key - hw, y_string + radius, z - 0.5 * kDamperLength),
+                          V(x_key + hw, y_string + radius + kDamperHeight, z + 0.5 * kDamperLength),
+                          0.002, 2, damper_),
+          &dampers);
+    }
+  }
+  for (raytrace::TriangleMesh* mesh : {&steel, &copper, &pins, &dampers, &bridge}) {
+    if (mesh->positions.empty()) continue;
+    TransformMesh(X_WK_, mesh);
+    scene_->AddMesh(*mesh);
+    case_meshes_.push_back(std::move(*mesh));
   }
 }
 

@@ -1,10 +1,11 @@
 // The piano in the scene: 88 key instances that turn about their hinges, and the case around
-// them (key bed, key slip, cheek blocks, felt, name board, fallboard, a grand's rim, plate, lid
-// on its prop stick, music desk and legs), from the same
-// solver::Keyboard layout the motion planner uses.
+// them (key bed, key slip, cheek blocks, felt, name board, fallboard, a grand's rim, plate with
+// its strings, tuning pins, dampers and bridge, lid on its prop stick, music desk and legs), from
+// the same solver::Keyboard layout the motion planner uses.
 #pragma once
 
 #include <array>
+#include <functional>
 #include <vector>
 
 #include "raytrace/scene.h"
@@ -47,12 +48,18 @@ class Piano {
   // The grand's rim, plate, lid on its prop stick, music desk and legs behind z_front (K, m),
   // the spine's outside at x_spine, full_width wide at the front, the desk centred on x_centre.
   void AddGrandBody(double z_front, double x_spine, double full_width, double x_centre);
+  // The strings of the 88 keys over the plate's top at y_plate, bass at x0 to treble at x1 (K,
+  // m), from their tuning pins back to where string_end(x) (m behind z_front) says, with the
+  // dampers and the bridge; a few meshes, one a material.
+  void AddStrings(double z_front, double x0, double x1, double y_plate,
+                  const std::function<double(double)>& string_end);
 
   solver::Keyboard keyboard_;
   PianoOptions options_;
   raytrace::Transform X_WK_;
   raytrace::Scene* scene_;
-  int ivory_ = 0, ebony_ = 0, lacquer_ = 0, felt_ = 0, key_bed_ = 0, plate_ = 0;
+  int ivory_ = 0, ebony_ = 0, lacquer_ = 0, felt_ = 0, key_bed_ = 0, plate_ = 0, steel_ = 0,
+      copper_ = 0, damper_ = 0;
   std::vector<raytrace::TriangleMesh> prototype_meshes_;
   std::vector<int> prototype_ids_;  // scene mesh ids of prototype_meshes_
   std::array<int, solver::kNumKeys> prototype_of_{};

@@ -166,6 +166,27 @@ TEST(CameraRig, CloseupLeavesTheFarKeysOut) {
   EXPECT_LT(std::abs(q.x), 1.0);
 }
 
+// reach_behind_m moves the box's back face behind the keys' back ends, nothing else.
+TEST(CameraRig, ReachBehindWidensTheBoxBackward) {
+  const solver::Keyboard& keyboard = solver::DefaultKeyboard();
+  CameraRigOptions options;
+  options.side.reach_behind_m = 0;
+  const auto plain = FramedBox(CameraPreset::kSide, options, keyboard, 50, 80);
+  options.side.reach_behind_m = 0.35;
+  const auto deep = FramedBox(CameraPreset::kSide, options, keyboard, 50, 80);
+  const double back_z = keyboard.key(60).back_z;
+  for (int i = 0; i < 8; ++i) {
+    EXPECT_EQ(deep[i].x(), plain[i].x());
+    EXPECT_EQ(deep[i].y(), plain[i].y());
+    if (i & 4) {
+      EXPECT_EQ(deep[i].z(), plain[i].z());
+    } else {
+      EXPECT_NEAR(plain[i].z(), back_z, 1e-9);
+      EXPECT_NEAR(deep[i].z(), back_z - 0.35, 1e-9);
+    }
+  }
+}
+
 TEST(CameraRig, RejectsBadOptions) {
   CameraRigOptions options;
   options.side.fov_y_deg = 0;

@@ -135,5 +135,113 @@ TEST(SkinDetail, BadValuesFailAtTheirLineAndColumn) {
       << ErrorOf("[piano]\ntail_width_m = 0.05\n");
 }
 
+// The cloth texture: without heather and weave every point is the yarns' mean; with a full
+// weave a thread's crown keeps the yarn's colour and its edges go black; a 2/2 twill repeats one
+// thread over and one up (its diagonal), and the threads on top alternate every two along a row.
+TEST(ClothTexture, WeaveAndHeatherAsDocumented) {
+  const Color light(0.2f, 0.3f, 0.4f), dark(0.1f, 0.1f, 0.2f);
+  const float pitch = 0.001f;
+  auto at = [](float u, float v) { return raytrace::TextureContext{Vec3(0), Vec2{u, v}}; };
+  const auto flat = raytrace::MakeClothTexture(light, dark, pitch, 0, 0, 150, 3);
+  for (float u : {0.0f, 0.00037f, 0.0123f})
+    ExpectColor(flat->Eval(at(u, 0.0071f)), 0.5f * (light + dark), "flat");
+  const auto weave = raytrace::MakeClothTexture(light, dark, pitch, 1, 0, 150, 3);
+  const Color mean = 0.5f * (light + dark);
+  // Cell (0, 0): the warp (along v) is on top; across it (u) its crown is at half a pitch.
+  ExpectColor(weave->Eval(at(0.5f * pitch, 0.3f * pitch)), mean, "warp crown");
+  EXPECT_LT(raytrace::MaxComponent(weave->Eval(at(0.001f * pitch, 0.3f * pitch))), 0.05f);
+  // Cell (2, 0): the weft (along u) is on top; its crown is at half a pitch along v.
+  ExpectColor(weave->Eval(at(2.3f * pitch, 0.5f * pitch)), mean, "weft crown");
+  EXPECT_LT(raytrace::MaxComponent(weave->Eval(at(2.3f * pitch, 0.001f * pitch))), 0.05f);
+  // The twill's diagonal, and the two-by-two rhythm.
+  for (float u : {0.2f, 0.7f, 1.4f, 2.9f, 3.6f}) {
+    for (float v : {0.1f, 0.45f, 0.8f}) {
+      const Color c = weave->Eval(at(u * pitch, v * pitch));
+      const Color diagonal = weave->Eval(at((u + 1) * pitch, (v + 1) * pitch));
+      ExpectColor(diagonal, c, "diagonal");
+      const Color period = weave->Eval(at((u + 4) * pitch, v * pitch));
+      ExpectColor(period, c, "period");
+    }
+  }
+  // Heather moves the yarn within [dark, light].
+  const auto heathered = raytrace::MakeClothTexture(light, dark, pitch, 0, 1, 150, 3);
+  float lo = 1, hi = 0;
+  for (int i = 0; i < 400; ++i) {
+    const Color c = heathered->Eval(at(0.00137f * i, 0.0021f * (i % 37)));
+    EXPECT_GE(c.x, dark.x - 1e-6f);
+    EXPECT_LE(c.x, light.x + 1e-6f);
+    lo = std::min(lo, c.x);
+    hi = std::max(hi, c.x);
+  }
+  EXPECT_GT(hi - lo, 0.3f * (light.x - dark.x));  // it does vary
+  EXPECT_THROW(raytrace::MakeClothTexture(light, dark, 0, 0.5f, 0.5f, 150, 3), Error);
+  EXPECT_THROW(raytrace::MakeClothTexture(light, dark, pitch, 1.5f, 0.5f, 150, 3), Error);
+}
+
+// A straight arm along −z: v is the distance along it from the shoulder, u the radius times
+// the angle from the arm's side, the same on both sides of the top (mirrored, no seam).
+TEST(ClothTexture, SleeveCoordinatesAreMetresOfCloth) {
+  std::array<BoneSegment, kNumBones> bones;
+  bones[2].head = Eigen::Vector3d(0, 0, 0);
+  bones[2].tail = Eigen::Vector3d(0, 0, -0.3);
+  bones[4].head = bones[2].tail;
+  bones[4].tail = Eigen::Vector3d(0, 0, -0.55);
+  BodyMesh sleeve;
+  const float r = 0.05f;
+  // On the side (+x, the arm's side for an axis along −z is axis × up = +x), on the top, on
+  // the bottom, and on the top at −x's side mirrored: at 0.1 and at 0.4 along the arm.
+  sleeve.positions = {Vec3(r, 0, -0.1f),
+                      Vec3(0, r, -0.1f),
+                      Vec3(0, -r, -0.4f),
+                      Vec3(-r, 0, -0.4f),
+                      Vec3(r * 0.6f, r * 0.8f, -0.2f),
+                      Vec3(r * 0.6f, -r * 0.8f, -0.2f)};
+  sleeve.normals.assign(sleeve.positions.size(), Vec3(0, 1, 0));
+  TextureSpec t = SleeveSpec().texture;
+  ASSERT_EQ(t.kind, TextureSpec::Kind::kCloth);
+  const std::vector<Vec2> uv = SleeveCoordinates(sleeve, bones, t);
+  ASSERT_EQ(uv.size(), 6u);
+  const float kPi = static_cast<float>(M_PI);
+  EXPECT_NEAR(uv[0].x, 0, 1e-6);
+  EXPECT_NEAR(uv[0].y, 0.1, 1e-6);
+  EXPECT_NEAR(uv[1].x, r * kPi / 2, 1e-6);
+  EXPECT_NEAR(uv[2].x, r * kPi / 2, 1e-6);
+  EXPECT_NEAR(uv[2].y, 0.4, 1e-6);
+  EXPECT_NEAR(uv[3].x, r * kPi, 1e-6);
+  EXPECT_NEAR(uv[4].x, uv[5].x, 1e-6);
+  EXPECT_NEAR(uv[4].x, r * std::atan2(0.8f, 0.6f), 1e-6);
+  t.kind = TextureSpec::Kind::kNone;
+  EXPECT_TRUE(SleeveCoordinates(sleeve, bones, t).empty());
+}
+
+// A conductor's base colour is its reflectance head-on: the IOR EtaFromF0 makes of it.
+TEST(ClothTexture, ConductorSpecsReflectTheirBaseColourHeadOn) {
+  for (const MaterialSpec& spec : {SteelSpec(), CopperSpec()}) {
+    const raytrace::MaterialParams p = MakeMaterialParams(spec);
+    EXPECT_EQ(p.kind, raytrace::MaterialKind::kConductor);
+    for (int c = 0; c < 3; ++c) {
+      const float eta = p.conductor_eta[c];
+      EXPECT_NEAR((eta - 1) * (eta - 1) / ((eta + 1) * (eta + 1)), spec.base_color[c], 1e-5);
+      EXPECT_EQ(p.conductor_k[c], 0);
+    }
+  }
+}
+
+TEST(ClothTexture, BadValuesFailAtTheirLineAndColumn) {
+  EXPECT_EQ(ErrorOf("[player.sleeve.texture]\nkind = \"cloth\"\nweave_depth = 2\n")
+                .rfind("look.toml:3:15: player.sleeve.texture.weave_depth must lie in", 0),
+            0u)
+      << ErrorOf("[player.sleeve.texture]\nkind = \"cloth\"\nweave_depth = 2\n");
+  EXPECT_EQ(ErrorOf("[player.sleeve.texture]\nkind = \"cloth\"\nthread_pitch_m = 0\n")
+                .rfind("look.toml:3:18: player.sleeve.texture.thread_pitch_m must lie in", 0),
+            0u);
+  EXPECT_EQ(ErrorOf("[piano]\nlowest_bichord_pitch = 60\n")
+                .rfind("look.toml:1:1: piano: the strings need", 0),
+            0u)
+      << ErrorOf("[piano]\nlowest_bichord_pitch = 60\n");
+  EXPECT_EQ(ErrorOf("[piano]\nhighest_damped_pitch = 120\n").rfind("look.toml:2:24:", 0), 0u);
+  EXPECT_EQ(ErrorOf("[cameras.side]\nreach_behind_m = -1\n").rfind("look.toml:2:18:", 0), 0u);
+}
+
 }  // namespace
 }  // namespace ph::scene

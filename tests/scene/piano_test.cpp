@@ -314,9 +314,9 @@ TEST(Piano, CaseLeavesTheSoftboxesInSightOfTheKeys) {
       const Vec3 to = centre + box->centre_m - hand;
       const raytrace::Ray ray{hand, raytrace::Normalize(to), raytrace::Length(to)};
       const auto hit = scene.Intersect(ray);
-      EXPECT_FALSE(hit.has_value()) << pitch << " " << box->centre_m.x << " hit at "
-                                    << (hit ? hit->p.x : 0) << " " << (hit ? hit->p.y : 0) << " "
-                                    << (hit ? hit->p.z : 0);
+      EXPECT_FALSE(hit.has_value())
+          << pitch << " " << box->centre_m.x << " hit at " << (hit ? hit->p.x : 0) << " "
+          << (hit ? hit->p.y : 0) << " " << (hit ? hit->p.z : 0);
     }
   }
 }
@@ -332,6 +332,138 @@ TEST(Piano, RejectsACaseItCannotBuild) {
     bad(options);
     EXPECT_THROW(Piano(keyboard, options, Transform(), &scene), Error);
   }
+}
+
+// Vertical rays along a line across the case at z (K, m) from x0 to x1: the runs of
+// consecutive hits whose y lies in [y_lo, y_hi] (m), each run's centre x.
+std::vector<double> RunsAlong(const raytrace::Scene& scene, double z, double x0, double x1,
+                              double y_lo, double y_hi) {
+  std::vector<double> centres;
+  constexpr double kStep = 0.0001;
+  double run_start = 0;
+  bool in_run = false;
+  for (double x = x0; x <= x1; x += kStep) {
+    const raytrace::Ray ray{Vec3(static_cast<float>(x), 0.5f, static_cast<float>(z)),
+                            Vec3(0, -1, 0)};
+    const auto hit = scene.Intersect(ray);
+    const bool on = hit.has_value() && hit->p.y >= y_lo && hit->p.y <= y_hi;
+    if (on && !in_run) run_start = x;
+    if (!on && in_run) centres.push_back(0.5 * (run_start + x - kStep));
+    in_run = on;
+  }
+  return centres;
+}
+
+// Strings of the lid-less, desk-less case: seen from above between the pins and the dampers,
+// one to three a key (8 single, 20 pairs, 60 triples: 228), their tops string_height_m plus a
+// radius above the plate; at the dampers' line a head over each key up to E6 (68), resting
+// on the strings.
+TEST(Piano, StringsAndDampersOverThePlate) {
+  const solver::Keyboard& keyboard = solver::DefaultKeyboard();
+  PianoOptions options;
+  options.lid_angle_deg = 0;
+  options.lid_front_m = 1.2;  // the lid folded back behind the dampers
+  options.music_desk = false;
+  raytrace::Scene scene;
+  Piano piano(keyboard, options, Transform(), &scene);
+  scene.Commit();
+  const double x_spine = -options.cheek_gap_m - options.cheek_width_m;
+  const double width = solver::kNumWhiteKeys * keyboard.options().white_pitch_m;
+  const double x_end = width + options.cheek_gap_m + options.cheek_width_m;
+  const double y_plate = options.case_height_m - options.plate_depth_m;
+  const double y_string = y_plate + options.string_height_m;
+  // The case's front: behind the fallboard's leaning top (Piano::AddCase).
+  const Key& first = keyboard.keys().front();
+  const double board_z0 =
+      first.back_z - options.felt_gap_m - options.felt_thickness_m - options.name_board_thickness_m;
+  const double z_front = board_z0 - options.fallboard_thickness_m -
+                         (options.name_board_height_m + options.fallboard_height_m) *
+                             std::sin(options.fallboard_tilt_deg * M_PI / 180);
+  // Behind the last row of pins (three rows 18 mm apart), in front of the dampers.
+  const double z_strings = z_front - options.pin_setback_m - 0.036 - 0.03;
+  const std::vector<double> strings = RunsAlong(scene, z_strings, x_spine, x_end, y_string - 1e-4,
+                                                y_string + 0.5 * options.wound_diameter_m + 1e-4);
+  EXPECT_EQ(strings.size(), 228u);
+  for (size_t i = 1; i < strings.size(); ++i)
+    EXPECT_GT(strings[i] - strings[i - 1], 0.002) << i;  // apart, bass to treble
+  const std::vector<double> dampers =
+      RunsAlong(scene, z_front - options.damper_setback_m, x_spine, x_end, y_string + 0.02,
+                y_string + 0.5 * options.wound_diameter_m + 0.0201);
+  EXPECT_EQ(dampers.size(), 68u);
+  // The dampers stop at E6: the last head is centred over key 88's middle string.
+  ASSERT_FALSE(dampers.empty());
+  ASSERT_EQ(strings.size(), 228u);
+  EXPECT_NEAR(dampers.back(), strings[228 - 3 * (108 - 88) - 2], 3e-4);
+
+  // Without strings the case has five meshes fewer and nothing at the strings' height: the
+  // five are the ones where the two cases first differ. They stay within the rim's height and
+  // above the plate's bottom.
+  PianoOptions bare = options;
+  bare.strings = false;
+  raytrace::Scene bare_scene;
+  Piano bare_piano(keyboard, bare, Transform(), &bare_scene);
+  bare_scene.Commit();
+  const double inside = options.rim_thickness_m + 0.001;
+  EXPECT_TRUE(RunsAlong(bare_scene, z_strings, x_spine + inside, x_end - inside, y_string - 1e-4, 1)
+                  .empty());
+  const auto& with = piano.case_meshes();
+  const auto& without = bare_piano.case_meshes();
+  ASSERT_EQ(without.size() + 5, with.size());
+  size_t k = 0;
+  while (k < without.size() && with[k].positions.size() == without[k].positions.size())
+    ++k;
+  ASSERT_LE(k + 5, with.size());
+  size_t triangles = 0;
+  for (size_t m = k; m < k + 5; ++m) {
+    triangles += with[m].indices.size() / 3;
+    for (const Vec3& p : with[m].positions) {
+      EXPECT_LT(p.y, options.case_height_m);
+      EXPECT_GT(p.y, y_plate - 0.0021);
+    }
+  }
+  // A modest count: a hexagonal rod a string, an octagonal one a pin, boxes for the rest.
+  EXPECT_LT(triangles, 15000u);
+}
+
+TEST(Piano, RejectsStringsItCannotLayOut) {
+  const solver::Keyboard& keyboard = solver::DefaultKeyboard();
+  for (auto bad : {+[](PianoOptions& o) { o.lowest_bichord_pitch = 60; },
+                   +[](PianoOptions& o) { o.damper_setback_m = 0.1; },
+                   +[](PianoOptions& o) { o.damper_setback_m = 0.29; },
+                   +[](PianoOptions& o) { o.string_height_m = 0.06; }}) {
+    raytrace::Scene scene;
+    PianoOptions options;
+    bad(options);
+    EXPECT_THROW(Piano(keyboard, options, Transform(), &scene), Error);
+    options.strings = false;
+    EXPECT_NO_THROW(Piano(keyboard, options, Transform(), &scene));
+  }
+}
+
+// A rod is a closed hexagonal prism from a to b: its volume is the hexagon's area times the
+// length, its ends' centres at a and b.
+TEST(KeyMesh, RodIsAClosedPrismBetweenItsEnds) {
+  const Eigen::Vector3d a(0.1, -0.2, 0.3), b(-0.4, 0.1, 0.05);
+  const double r = 0.002;
+  const raytrace::TriangleMesh rod = BuildRod(a, b, r, 6, 3);
+  EXPECT_EQ(rod.material, 3);
+  ExpectClosed(rod, "rod");
+  EXPECT_NEAR(Volume(rod), 1.5 * std::sqrt(3.0) * r * r * (b - a).norm(), 1e-10);
+  // Every vertex lies r from the axis (or on an end's centre line within it), between the ends.
+  const Eigen::Vector3d axis = (b - a).normalized();
+  for (const Vec3& p : rod.positions) {
+    const Eigen::Vector3d d = ToEigen(p) - a;
+    const double t = d.dot(axis);
+    EXPECT_GT(t, -1e-6);
+    EXPECT_LT(t, (b - a).norm() + 1e-6);
+    EXPECT_NEAR((d - t * axis).norm(), r, 1e-6);
+  }
+  raytrace::TriangleMesh both;
+  AppendMesh(rod, &both);
+  AppendMesh(rod, &both);
+  EXPECT_EQ(both.indices.size(), 2 * rod.indices.size());
+  EXPECT_NEAR(Volume(both), 2 * Volume(rod), 1e-12);
+  EXPECT_EQ(both.material, 3);
 }
 
 }  // namespace
