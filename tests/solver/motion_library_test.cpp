@@ -124,15 +124,11 @@ INSTANTIATE_TEST_SUITE_P(
 
 // The full corpus Für Elise and K. 545 first movement (automatic fingering), the eight
 // patterns, against the bounds reached: every note struck, no joint limit passed, no pose out of
-// reach, no false press, every onset within 1 ms but three notes of the sonata's D b (issue 4
-// asks for all). The corpus Für Elise with method B, group a, once struck D#5 144 ms early (a
-// little finger through its corner, KeyTopBelow); method A group b struck A2 29 ms early (two
-// fingers over one key, PlanKeyFrames); the sonata's A b struck F4 60 ms early (a clearance pin
-// re-solved from the rest pose, in another arm configuration, and the in-between poses bisected
-// down to it: PoseSolver::Ik's restart). Its D b may strike three notes (D4 by the left little
-// finger at 44.09, 44.55 and 45.00 s) 1.85 ms early: with the strike points of some fingerings
-// the prior's key pose there is 2.4 rad from the pose before, and the in-between poses do not
-// bridge that in the last millisecond.
+// reach, no false press, every onset within 1 ms (issue 4's bounds). The corpus Für Elise with
+// method B, group a, once struck D#5 144 ms early (a little finger through its corner,
+// KeyTopBelow); method A group b struck A2 29 ms early (two fingers over one key, PlanKeyFrames);
+// the sonata's A b struck F4 60 ms early (a clearance pin re-solved from the rest pose, in another
+// arm configuration, and the in-between poses bisected down to it: PoseSolver::Ik's restart).
 struct CorpusCase {
   const char* path;  // under the corpus
   IkMethod method;
@@ -192,7 +188,7 @@ INSTANTIATE_TEST_SUITE_P(
                       CorpusCase{kSonfacile, IkMethod::kPrior, false, 0.99, 0, 0, 1e-3},
                       CorpusCase{kSonfacile, IkMethod::kPrior, true, 0.99, 0, 0, 1e-3},
                       CorpusCase{kSonfacile, IkMethod::kWeightedPrior, false, 0.99, 0, 0, 1e-3},
-                      CorpusCase{kSonfacile, IkMethod::kWeightedPrior, true, 0.99, 0, 3, 2e-3}),
+                      CorpusCase{kSonfacile, IkMethod::kWeightedPrior, true, 0.99, 0, 0, 1e-3}),
     CorpusName);
 
 }  // namespace
