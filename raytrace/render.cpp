@@ -32,15 +32,23 @@ struct PixelSums {
 };
 
 // Adds samples [begin, end) of pixel (x, y) to *p: sample i is the same in any pass.
+// Sample i belongs to half buffer h = i & 1 and is sample i >> 1 of that half's own sampler.
+// The denoiser's cross-validation needs the halves to be independent estimates: split out of
+// one Owen-scrambled Sobol sequence, even and odd samples are stratified against each other
+// and the halves came out anti-correlated ((A − B)² / 4 overstated the squared error of the
+// full mean about sixfold on the denoiser's benchmark scene).
 void SamplePixel(const Scene& scene, const Camera& camera, const Filter& filter,
                  const RenderOptions& o, int x, int y, int begin, int end, PixelSums* p,
                  TileWork* work) {
-  Sampler sampler(o.seed, o.frame);
+  // Half 0 keeps the seed; half 1's is hashed from it (the salt is arbitrary).
+  Sampler samplers[2] = {Sampler(o.seed, o.frame),
+                         Sampler(HashCombine(o.seed, 0x68616c66u), o.frame)};
   for (int i = begin; i < end; ++i) {
     // The pixel's place in the camera's image: its seeds and ray are those of the uncropped
     // image.
     const int cx = x + o.crop_x, cy = y + o.crop_y;
-    sampler.StartPixelSample(cx, cy, static_cast<uint32_t>(i));
+    Sampler& sampler = samplers[i & 1];
+    sampler.StartPixelSample(cx, cy, static_cast<uint32_t>(i) >> 1);
     const Vec2 offset = filter.Sample(sampler.Get2D());
     const Vec2 lens = sampler.Get2D();
     Ray ray = camera.GenerateRay({cx + 0.5f + offset.x, cy + 0.5f + offset.y}, lens);

@@ -41,7 +41,7 @@ std::vector<float> Row(const Scene& scene, bool blur) {
   RenderOptions o;
   o.width = kWidth;
   o.height = kHeight;
-  o.spp = 256;
+  o.spp = 1024;
   o.threads = 2;
   o.path.max_depth = 2;
   o.filter.kind = FilterParams::Kind::kBox;
@@ -80,10 +80,13 @@ std::vector<float> Expected(const Edges& edges, bool blur) {
   return out;
 }
 
+// A blurred pixel is the mean of n = 1024 coverages of 0 or 1: its standard deviation is at
+// most 0.5 / √n = 0.016 for independent samples (stratification makes it smaller, not
+// reliably: over 24 seeds the worst pixel was 0.036 off), so the bound is 4 of those.
 void ExpectProfile(const std::vector<float>& got, const std::vector<float>& want) {
   int blurred = 0;
   for (int x = 0; x < kWidth; ++x) {
-    EXPECT_NEAR(got[x], want[x], 0.02) << "pixel " << x;
+    EXPECT_NEAR(got[x], want[x], 4 * 0.5 / 32) << "pixel " << x;
     blurred += want[x] > 0.05f && want[x] < 0.95f;
   }
   EXPECT_GT(blurred, 0);

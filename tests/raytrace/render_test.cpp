@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cstring>
+#include <string>
 
 #include "core/error.h"
 #include "raytrace/sampler.h"
@@ -368,12 +369,15 @@ TEST(Adaptive, FlatBackgroundStopsEarlyAndTheObjectGetsTheSamples) {
   EXPECT_GT(stats.passes, 2);
   EXPECT_LT(stats.mean_spp, 256);
   EXPECT_GT(stats.mean_spp, 8);
-  // The relative error target is met wherever the budget allowed it.
+  // The relative error target is met wherever the budget allowed it: a pixel stops only when
+  // its 3×3 neighbourhood, itself included, is at or under the target, by the planner's
+  // measure (the luminance's variance with the channels taken as independent, Σ w_c² σ_c²).
+  const Color w(0.2126f, 0.7152f, 0.0722f);
   for (size_t i = 0; i < film.beauty.size(); ++i) {
     if (film.sample_count[i] >= 256) continue;
-    const float err = std::sqrt(Luminance(film.variance[i])) /
+    const float err = std::sqrt(Dot(w * w, film.variance[i])) /
                       (Luminance(film.beauty[i]) + o.adaptive.dark_floor);
-    EXPECT_LE(err, 0.012f) << i;
+    EXPECT_LE(err, 1.0001f * o.adaptive.target_relative_error) << i;
   }
 }
 
@@ -407,6 +411,53 @@ TEST(Render, VarianceEstimatesTheSpreadOfThePixelMeans) {
   EXPECT_GT(spread, 0.1 * predicted);
   for (const float n : film.sample_count)
     ASSERT_EQ(n, 16);
+}
+
+TEST(Render, TheHalfBuffersAreIndependentEstimates) {
+  // The denoiser cross-validates on the even and odd half buffers A and B, each the mean of
+  // n/2 samples, and takes (A − B)² / 4 for the squared error of the full mean (A + B) / 2.
+  // That holds when the halves are independent and unbiased: E[(A − B)²] / 4 = (Var A +
+  // Var B) / 4 = Var((A + B) / 2), whatever the stratification within each half. Halves
+  // taken from one stratified sequence are anti-correlated, and (A − B)² / 4 overstated the
+  // error many times. A white plane under a uniform sky has the same expected radiance at
+  // every pixel, so the spread of the pixel values across the film is the true variance of
+  // the full mean (as in VarianceEstimatesTheSpreadOfThePixelMeans). Statistics: per pixel,
+  // both (A − B)² / 4 and (full − mean)² are the variance times a χ²₁ (relative sd √2, about
+  // 2 allowing for heavier tails); over 64 × 64 independent pixels each sum's relative sd is
+  // at most 2 / 64 = 0.03, the ratio's at most 0.045, so [0.8, 1.25] is over 4.5 sd either side.
+  Scene scene;
+  MaterialParams white;
+  white.name = "white";
+  const int m = scene.AddMaterial(Material(white));
+  scene.AddMesh(MakeFloor(100, -1, m));
+  scene.AddLight(MakeUniformEnvironment(Color(1)));
+  scene.Commit();
+  CameraParams cp;
+  cp.eye = {0, 1, 0};
+  cp.look_at = {0, -1, 0};
+  cp.up = {0, 0, -1};
+  cp.fov_y_deg = 20;
+  RenderOptions o = Small(64, 16);
+  o.path.max_depth = 2;
+  const Film film = Render(scene, Camera(cp, 64, 64), o);
+  const Mean mean = PixelMean(film, 1);
+  const double n = static_cast<double>(film.beauty.size());
+  const double spread = mean.stderr_ * mean.stderr_ * (n - 1);
+  double half_spread = 0;
+  for (size_t i = 0; i < film.beauty.size(); ++i) {
+    ASSERT_EQ(film.sample_count[i], 16);
+    const double d = film.beauty_even[i].y - film.beauty_odd[i].y;
+    half_spread += d * d / 4;
+    // Equal halves: the full mean is the mean of the two.
+    EXPECT_NEAR(film.beauty[i].y, (film.beauty_even[i].y + film.beauty_odd[i].y) / 2,
+                1e-5f * (1 + film.beauty[i].y));
+  }
+  half_spread /= n;
+  ASSERT_GT(spread, 0);
+  const double ratio = half_spread / spread;
+  RecordProperty("half_spread_over_spread", std::to_string(ratio));
+  EXPECT_GT(ratio, 0.8) << ratio;
+  EXPECT_LT(ratio, 1.25) << ratio;
 }
 
 TEST(Render, AovsDescribeTheFirstHit) {
