@@ -381,10 +381,9 @@ TEST(Adaptive, FlatBackgroundStopsEarlyAndTheObjectGetsTheSamples) {
   }
 }
 
-TEST(Render, VarianceEstimatesTheSpreadOfThePixelMeans) {
-  // A white plane under a uniform sky: every pixel has the same expected radiance, so the
-  // spread of the pixel values across the film is the variance of one pixel's estimate.
-  // Stratified samples make the true variance smaller than s²/n, never larger.
+// A white plane under a uniform sky seen from above, size × size pixels at spp: every pixel
+// has the same expected radiance.
+Film RenderWhitePlaneUnderSky(int size, int spp) {
   Scene scene;
   MaterialParams white;
   white.name = "white";
@@ -397,9 +396,16 @@ TEST(Render, VarianceEstimatesTheSpreadOfThePixelMeans) {
   cp.look_at = {0, -1, 0};
   cp.up = {0, 0, -1};
   cp.fov_y_deg = 20;
-  RenderOptions o = Small(48, 16);
+  RenderOptions o = Small(size, spp);
   o.path.max_depth = 2;
-  const Film film = Render(scene, Camera(cp, 48, 48), o);
+  return Render(scene, Camera(cp, size, size), o);
+}
+
+TEST(Render, VarianceEstimatesTheSpreadOfThePixelMeans) {
+  // A white plane under a uniform sky: every pixel has the same expected radiance, so the
+  // spread of the pixel values across the film is the variance of one pixel's estimate.
+  // Stratified samples make the true variance smaller than s²/n, never larger.
+  const Film film = RenderWhitePlaneUnderSky(48, 16);
   const Mean mean = PixelMean(film, 1);
   const double spread = mean.stderr_ * mean.stderr_ * (film.beauty.size() - 1);
   double predicted = 0;
@@ -425,21 +431,7 @@ TEST(Render, TheHalfBuffersAreIndependentEstimates) {
   // both (A − B)² / 4 and (full − mean)² are the variance times a χ²₁ (relative sd √2, about
   // 2 allowing for heavier tails); over 64 × 64 independent pixels each sum's relative sd is
   // at most 2 / 64 = 0.03, the ratio's at most 0.045, so [0.8, 1.25] is over 4.5 sd either side.
-  Scene scene;
-  MaterialParams white;
-  white.name = "white";
-  const int m = scene.AddMaterial(Material(white));
-  scene.AddMesh(MakeFloor(100, -1, m));
-  scene.AddLight(MakeUniformEnvironment(Color(1)));
-  scene.Commit();
-  CameraParams cp;
-  cp.eye = {0, 1, 0};
-  cp.look_at = {0, -1, 0};
-  cp.up = {0, 0, -1};
-  cp.fov_y_deg = 20;
-  RenderOptions o = Small(64, 16);
-  o.path.max_depth = 2;
-  const Film film = Render(scene, Camera(cp, 64, 64), o);
+  const Film film = RenderWhitePlaneUnderSky(64, 16);
   const Mean mean = PixelMean(film, 1);
   const double n = static_cast<double>(film.beauty.size());
   const double spread = mean.stderr_ * mean.stderr_ * (n - 1);
