@@ -65,6 +65,16 @@ struct ClearanceOptions {
   // rest shape and from a straight, lifted one, at key frames (KeyPoseOptions::hand_clearance),
   // m.
   double reseed_depth_m = 0.005;
+  // At key frames, each finger with a target is moved too, by its own joints with its pad held
+  // (KeyPoseOptions::hand_clearance): a pressing finger hooked back under its pad (its PIP and
+  // DIP beyond the pad, the distal phalanx pointing at the player) has its knuckles' sides in
+  // the keys beside its own.
+  bool playing_fingers = true;
+  // And then the whole arm, every pad target and bound held (the null space of the pads),
+  // where that leaves the deepest capsule shallower: a hand collapsed onto the keys or a
+  // finger abducted across its neighbour needs the palm to move. Only at key frames: the
+  // in-between frames keep the striking paths.
+  bool whole_arm = true;
   int max_iterations = 30;
   int stall_iterations = 4;
   double max_step_rad = 0.15;

@@ -97,6 +97,17 @@ class PoseSolver {
   // from `result`, which reached `targets`; records what is left in pose->clearance_depth_m.
   void ClearHand(const KeyPoseTargets& targets, const PlayedKeys& played, IkResult* result,
                  KeyPose* pose);
+  // At a key frame, after the free fingers: each finger with a target by its own four joints,
+  // its pad held where it is (the finger rolls about it), then the whole arm with every pad
+  // held, out of the keys they do not play, each kept where it leaves the capsules shallower
+  // (ClearanceOptions::playing_fingers, whole_arm).
+  void ClearPlayingFingers(const KeyPoseTargets& targets, const PlayedKeys& played,
+                           IkResult* result, KeyPose* pose);
+  // HandClearance::Clear from *q moving the joints of D, up to three times, each letting the
+  // capsules it could not clear stay as deep as they are at *q; true and *q updated when it
+  // reached every target.
+  bool StepOut(const KeyPoseTargets& targets, const PlayedKeys& played, const JointVector& D,
+               JointVector* q, KeyPose* pose);
   // Whether `drop` lets a finger of this role go.
   static bool Dropped(Drop drop, FingerRole role);
   // Frees the fingers the last Solve(frame, q0) let go in `frame`, so that the in-between frames
@@ -367,9 +378,66 @@ void PoseSolver::ClearHand(const KeyPoseTargets& targets, const PlayedKeys& play
     const bool cleared = std::isfinite(best);
     ForwardKinematics(model_, result->q, &data_);
     if (cleared) result->q = q;
+    if (!in_between_) ClearPlayingFingers(bounded, played, result, pose);
   }
   ForwardKinematics(model_, result->q, &data_);
   pose->clearance_depth_m = std::max(0.0, clearance_.Deepest(data_, played, 0.0));
+}
+
+bool PoseSolver::StepOut(const KeyPoseTargets& targets, const PlayedKeys& played,
+                         const JointVector& D, JointVector* q_io, KeyPose* pose) {
+  const std::vector<ClearanceCapsule>& capsules = clearance_.capsules();
+  HandClearance::Allowance allowance{};
+  ForwardKinematics(model_, *q_io, &data_);
+  for (int attempt = 0; attempt < 3; ++attempt) {
+    std::uint32_t stuck = 0;
+    JointVector q = *q_io;
+    if (clearance_.Clear(targets, played, D, options_.ik.tolerance_m, &q, &pose->iterations,
+                         &allowance, &stuck)) {
+      *q_io = q;
+      return true;
+    }
+    if (stuck == 0) return false;
+    for (int i = 0; i < static_cast<int>(capsules.size()); ++i) {
+      if (!(stuck >> i & 1)) continue;
+      allowance[i] = std::max(
+          allowance[i], clearance_.Depth(data_, i, played, options_.clearance.margin_m).depth_m +
+                            options_.clearance.tolerance_m);
+    }
+  }
+  return false;
+}
+
+void PoseSolver::ClearPlayingFingers(const KeyPoseTargets& targets, const PlayedKeys& played,
+                                     IkResult* result, KeyPose* pose) {
+  const std::vector<ClearanceCapsule>& capsules = clearance_.capsules();
+  // The deepest capsule of digit `part` (or of the whole hand, −1) at q, m.
+  const auto deepest = [&](const JointVector& q, int part) {
+    ForwardKinematics(model_, q, &data_);
+    double d = 0;
+    for (int i = 0; i < static_cast<int>(capsules.size()); ++i)
+      if (part < 0 || static_cast<int>(capsules[i].part) == part)
+        d = std::max(d, clearance_.Depth(data_, i, played, 0.0).depth_m);
+    return d;
+  };
+  for (int f = 0; f < kNumFingers && options_.clearance.playing_fingers; ++f) {
+    if (!targets.p_KF[f]) continue;
+    const double before = deepest(result->q, f);
+    if (before <= options_.clearance.tolerance_m) continue;
+    JointVector D = JointVector::Zero();
+    const int a = FingerFirstJoint(f + 1);
+    D.segment<4>(a) = metric_.segment<4>(a);
+    JointVector q = result->q;
+    if (StepOut(targets, played, D, &q, pose) && deepest(q, f) < before - 1e-4) result->q = q;
+  }
+  // Then the whole arm in the null space of every pad target and bound: the palm lowered onto
+  // the keys or turned across them (a chord's middle finger abducted over its neighbour, the
+  // hand collapsed to 10 mm above the keys) cannot be undone by a finger's own joints.
+  if (!options_.clearance.whole_arm) return;
+  const double before = deepest(result->q, -1);
+  if (before <= options_.clearance.tolerance_m) return;
+  JointVector q = result->q;
+  if (StepOut(targets, played, metric_, &q, pose) && deepest(q, -1) < before - 1e-4) result->q = q;
 }
 
 IkResult PoseSolver::Clear(KeyPoseTargets* targets_io, IkResult result, double clearance_m,

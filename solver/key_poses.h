@@ -64,20 +64,23 @@ struct KeyPoseOptions {
   // and cleared, the fingers without a target are moved, by their own joints only, by the
   // least change that keeps the pads' bounds and lifts their capsules margin_m above every key
   // (a finger may enter only the key it plays); where a capsule cannot be lifted it may stay as
-  // deep as it was and the others are lifted. The arm, the palm and the playing fingers keep the
-  // pads' solution: moving them bent the striking pads' paths between the poses and keys went
-  // down early. In an in-between frame only the fingers free at both its ends are moved (one
-  // free at one end only may be on its way to a strike). Where the interpolation takes a
-  // capsule clear at both ends more than interval_slack_m into a key, an in-between frame is
-  // inserted (solved like the others, it shortens the interpolated stretch).
-  // At a key frame, a finger free there and in the key frames either side whose capsules stay
-  // deeper than clearance.reseed_depth_m (a finger hooked under the keys: the step is local) is
-  // tried again from its rest shape and from a straight one, and the shape leaving the least
-  // depth is kept. KeyPose::clearance_depth_m is what is left.
-  // Off by default: with it, the library's patterns (solver_motion_library_test, all four
-  // methods, both groups) keep their bounds, but 5 of the corpus cases of that test do not
-  // (Für Elise B b, D b: onsets 7.7 and 28.6 ms early; C a: 2 false presses; Mozart's sonata
-  // facile B b: F1 0.9898; C b: a pose out of reach).
+  // deep as it was and the others are lifted. In an in-between frame the arm, the palm and the
+  // playing fingers keep the pads' solution (moving them there bent the striking pads' paths
+  // and keys went down early) and only the fingers free at both its ends are moved (one free
+  // at one end only may be on its way to a strike). At a key frame, next, each playing finger
+  // rolls about its held pad by its own joints and then the whole arm moves with every pad
+  // held (ClearanceOptions::playing_fingers, whole_arm): a pressing finger hooked back under
+  // its pad or slanted across its key, or a hand collapsed onto the keys, has its knuckles in
+  // the keys beside its own, which its free fingers' joints cannot change. Where the interpolation
+  // takes a capsule clear at both ends more than interval_slack_m into a key, an in-between frame
+  // is inserted (solved like the others, it shortens the interpolated stretch). At a key frame, a
+  // finger free there and in the key frames either side whose capsules stay deeper than
+  // clearance.reseed_depth_m (a finger hooked under the keys: the step is local) is tried again
+  // from its rest shape and from a straight one, and the shape leaving the least depth is kept.
+  // KeyPose::clearance_depth_m is what is left. Off by default: with it, the library's patterns
+  // (solver_motion_library_test, all four methods, both groups) keep their bounds, but 3 of the
+  // corpus cases of that test do not (Für Elise C a: 2 false presses; Mozart's sonata facile A a: a
+  // note 16.3 ms off; C b: a pose out of reach).
   bool hand_clearance = false;
   ClearanceOptions clearance;
 };

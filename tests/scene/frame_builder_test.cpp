@@ -439,19 +439,24 @@ TEST_P(FrameBuilderTest, PadsTrackTheModelAndKeysOnlyMoveWhenPlayed) {
   EXPECT_LE(unplayed_sinks, 1);
   // No hand vertex more than 0.5 mm inside a key no note is playing: the solver lifts the
   // clearance capsules (solver/hand_clearance.h) of the fingers without a target out of every
-  // key, at the key frames and (fingers free at both ends) the in-between frames. Not reached
-  // everywhere (the breakdown above says where): the playing fingers and the palm are not moved
-  // for it (that bent the striking paths), a pressing finger's sides enter the keys beside its
-  // own (the mesh's distal phalanx, 15.5–17 mm wide, is wider than a white key's back between
-  // two black keys, 12.6 mm), and some free fingers' capsules cannot come out by their own
-  // joints (their knuckles are inside: the left hand stretched from E2 to E3 in Für Elise,
-  // frames 281 and 1181, drops the middle and ring fingers' knuckles into G2..A#2; a free finger
-  // hooked under the keys is now tried from its rest shape and a straight one, at key frames).
-  // The bounds below are what is reached, to keep it from getting worse.
+  // key, at the key frames and (fingers free at both ends) the in-between frames, and at key
+  // frames moves each playing finger about its held pad and then the whole arm with every pad
+  // held. Not reached (the breakdown above says where). Measured, most of it is a pressing
+  // finger whose pad sits on its key's centre line (within 0.2 mm) and at its pressed top
+  // (within 0.1 mm), but whose middle phalanx and DIP knuckle lie 8–14 mm below the pad: the
+  // finger hooks back under its pad (the PIP 10–25 mm beyond the pad, the distal phalanx
+  // pointing at the player) and slants across the key (PIP 9–25 mm to the side: a chord's
+  // middle finger abducted 15°, a stretched little finger at its 90° MCP limit), so that the
+  // knuckle, 18–20 mm wide, is below the neighbours' tops. The deepest before the whole-arm
+  // step (Für Elise 9.53 s and 39.53 s, right middle finger on C5, 16.5 mm in D5) was a hand
+  // collapsed to 10 mm above the keys. The pads' IK has no term for the finger's shape, and
+  // the in-between poses (most of the frames) are not re-shaped. Free fingers: the left hand
+  // stretched from E2 to E3 in Für Elise (frames 281 and 1181) drops the middle and ring knuckles
+  // into G2..A#2. The bounds below are what is reached, to keep it from getting worse.
   const std::map<std::string, ContactBound> bounds = {
-      {"fur_elise", {855, 33.5, 295, 33.5}},
-      {"k545_opening", {500, 23.0, 220, 16.5}},
-      {"chord_progression", {492, 14.5, 105, 7.0}},
+      {"fur_elise", {760, 29.0, 266, 29.0}},
+      {"k545_opening", {442, 22.5, 194, 16.5}},
+      {"chord_progression", {488, 14.5, 66, 7.0}},
   };
   const ContactBound& bound = bounds.at(GetParam());
   EXPECT_LE(static_cast<int>(frames_with_contact.size()), bound.frames);

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 
 namespace ph::solver {
 namespace {
@@ -177,6 +178,59 @@ TEST(HandClearance, ClearLiftsTheHandAndKeepsThePressingPad) {
         before[i] > clearance.options().tolerance_m && depth <= clearance.options().tolerance_m;
   }
   EXPECT_GE(lifted_out, 1);
+}
+
+// The whole arm moved in the null space of a pressing pad (KeyPoseOptions::hand_clearance at a
+// key frame, ClearanceOptions::whole_arm), after the free fingers have been lifted by their own
+// joints: the pad stays on its target and the capsules left inside (the pressing finger's own
+// knuckles, beside its key, among them) come out, none going deeper.
+TEST(HandClearance, TheWholeArmClearsAroundAPressingPad) {
+  const Keyboard& keyboard = DefaultKeyboard();
+  const ArmModel model({}, Side::kRight);
+  const HandClearance clearance(model, keyboard);
+  ArmData data;
+  JointVector q = model.q_b();
+  ASSERT_TRUE(clearance.Clear({}, PlayedKeys{}, model.sigma_squared(), 1e-5, &q));
+  ForwardKinematics(model, model.q_b(), &data);
+  const Eigen::Vector3d pad = data.p_KP[2];
+  int pitch = -1;
+  for (const Key& key : keyboard.keys())
+    if (!key.black && key.ContainsTop(pad.x(), pad.z())) pitch = key.pitch;
+  ASSERT_GE(pitch, 0);
+  KeyPoseTargets targets;
+  targets.p_KF[2] = keyboard.PressedPoint(pitch, keyboard.StrikePoint(pitch, {.finger = 3}), 1.0);
+  PlayedKeys played{};
+  played[pitch - kLowestPitch] = 1u << 2;
+  const IkResult reached = SolveKeyPose(model, targets, q, IkOptions{});
+  ASSERT_EQ(reached.status, IkStatus::kConverged);
+  // The free fingers first, by their own joints (ClearHand), as far as they come out.
+  JointVector D = model.sigma_squared();
+  D.head<kWristDeviation + 1>().setZero();
+  D.segment<4>(FingerFirstJoint(3)).setZero();
+  q = reached.q;
+  std::uint32_t stuck = 0;
+  HandClearance::Allowance allowance{};
+  ForwardKinematics(model, q, &data);
+  const int n = static_cast<int>(clearance.capsules().size());
+  if (!clearance.Clear(targets, played, D, 1e-5, &q, nullptr, &allowance, &stuck)) {
+    for (int i = 0; i < n; ++i)
+      if (stuck >> i & 1) allowance[i] = clearance.Depth(data, i, played, 0.001).depth_m + 1e-4;
+    ASSERT_TRUE(clearance.Clear(targets, played, D, 1e-5, &q, nullptr, &allowance));
+  }
+  ForwardKinematics(model, q, &data);
+  std::vector<double> before(n);
+  for (int i = 0; i < n; ++i)
+    before[i] = clearance.Depth(data, i, played, 0.001).depth_m;
+  const double deepest_before = clearance.Deepest(data, played, 0.001);
+  ASSERT_GT(deepest_before, 0.001);
+  // Then the whole arm, the pad held.
+  ASSERT_TRUE(clearance.Clear(targets, played, model.sigma_squared(), 1e-5, &q));
+  ForwardKinematics(model, q, &data);
+  EXPECT_LT((data.p_KP[2] - *targets.p_KF[2]).norm(), 1e-5);
+  EXPECT_LE(clearance.Deepest(data, played, 0.001), clearance.options().tolerance_m);
+  EXPECT_TRUE((q.array() >= model.lower().array() && q.array() <= model.upper().array()).all());
+  std::printf("deepest capsule %.2f mm after the free fingers, %.2f mm after the whole arm\n",
+              1e3 * deepest_before, 1e3 * clearance.Deepest(data, played, 0.001));
 }
 
 }  // namespace
