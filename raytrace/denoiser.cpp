@@ -55,7 +55,8 @@ using Candidates = std::array<std::array<std::vector<Color>, kCandidates>, 2>;
 // the same with the halves swapped gives α'; the output is the mean of the two blends.
 std::vector<Color> Blend(const Film& film, const std::vector<Guide>& guide,
                          const std::array<const std::vector<Color>*, 2>& input, const Candidates& f,
-                         const DenoiseOptions& o, int threads) {
+                         const DenoiseOptions& o, int threads,
+                         std::array<std::vector<Color>, 2>* halves) {
   constexpr int kD = kCandidates - 1;
   const size_t n = guide.size();
   std::array<std::vector<Color>, 2> blended;
@@ -109,11 +110,21 @@ std::vector<Color> Blend(const Film& film, const std::vector<Guide>& guide,
     const Color c = 0.5f * (blended[0][i] + blended[1][i]) * guide[i].demod;
     out[i] = IsFinite(c) ? Max(c, Color(0)) : Color(0);
   }
+  if (halves) {
+    for (int h = 0; h < 2; ++h) {
+      (*halves)[h].resize(n);
+      for (size_t i = 0; i < n; ++i) {
+        const Color c = blended[h][i] * guide[i].demod;
+        (*halves)[h][i] = IsFinite(c) ? c : Color(0);
+      }
+    }
+  }
   return out;
 }
 
 std::vector<Color> DenoiseHalves(const Film& film, const std::vector<Guide>& guide,
-                                 const DenoiseOptions& o, int threads) {
+                                 const DenoiseOptions& o, int threads,
+                                 std::array<std::vector<Color>, 2>* halves = nullptr) {
   const std::array<const std::vector<Color>*, 2> input = {&film.beauty_even, &film.beauty_odd};
   Candidates f;
   for (int h = 0; h < 2; ++h) {
@@ -129,21 +140,10 @@ std::vector<Color> DenoiseHalves(const Film& film, const std::vector<Guide>& gui
     f[h][1] = denoise::RegressionFilter(film, guide, f[h][2], d, o, threads);
     f[h][0] = std::move(d.c);
   }
-  return Blend(film, guide, input, f, o, threads);
+  return Blend(film, guide, input, f, o, threads, halves);
 }
 
-}  // namespace
-
-DenoiseOptions FewSampleDenoiseOptions() {
-  DenoiseOptions o;
-  o.sigma_luminance = 8;
-  o.sigma_normal = 8;
-  o.sigma_depth = 6;
-  o.sigma_albedo = 0.2f;
-  return o;
-}
-
-std::vector<Color> Denoise(const Film& film, const DenoiseOptions& o) {
+void Validate(const DenoiseOptions& o) {
   if (!(o.levels >= 0 && o.levels <= 12 && o.sigma_luminance > 0 && o.sigma_normal >= 0 &&
         o.sigma_depth > 0 && o.sigma_albedo > 0 && o.threads >= 0 &&
         o.spatial_variance_below_spp >= 0)) {
@@ -160,33 +160,58 @@ std::vector<Color> Denoise(const Film& film, const DenoiseOptions& o) {
         "bandwidth and ridge, a non-negative tolerance and blend radius, a visibility radius in "
         "[0, 16] and a positive visibility range");
   }
+}
+
+// The guides of the half-buffer path: MakeGuides's, with the visibility feature.
+std::vector<Guide> HalfGuides(const Film& film, const DenoiseOptions& o, int threads) {
+  const size_t n = film.beauty.size();
+  std::vector<Guide> guide = denoise::MakeGuides(film);
+  std::vector<float> visibility(n, 0);
+  if (o.visibility_feature && film.visibility.size() == n) {
+    // The variance of the mean of n binary samples under a uniform prior on the fraction
+    // (the posterior's, so that n agreeing samples do not read as exact); a film without
+    // sample counts is taken as exact.
+    std::vector<float> v(n), var(n, 0);
+    for (size_t i = 0; i < n; ++i) {
+      v[i] = std::isfinite(film.visibility[i]) ? std::clamp(film.visibility[i], 0.0f, 1.0f) : 0;
+      const float s = film.sample_count.size() == n ? film.sample_count[i] : 0;
+      if (!(s > 0 && s < 1e30f)) continue;
+      const float m = (v[i] * s + 1) / (s + 2);
+      var[i] = m * (1 - m) / (s + 3);
+    }
+    visibility = denoise::SmoothOnSurfaces(film, guide, v, var, o.visibility_range,
+                                           o.visibility_radius, o, threads);
+  }
+  for (size_t i = 0; i < n; ++i)
+    guide[i].visibility = visibility[i];
+  return guide;
+}
+
+int Threads(const Film& film, const DenoiseOptions& o) {
+  const int threads =
+      o.threads > 0 ? o.threads : static_cast<int>(std::thread::hardware_concurrency());
+  return std::clamp(threads, 1, std::max(1, film.height));
+}
+
+}  // namespace
+
+DenoiseOptions FewSampleDenoiseOptions() {
+  DenoiseOptions o;
+  o.sigma_luminance = 8;
+  o.sigma_normal = 8;
+  o.sigma_depth = 6;
+  o.sigma_albedo = 0.2f;
+  return o;
+}
+
+std::vector<Color> Denoise(const Film& film, const DenoiseOptions& o) {
+  Validate(o);
   const size_t n = film.beauty.size();
   PH_CHECK(film.variance.size() == n && film.albedo.size() == n && film.depth.size() == n);
-  int threads = o.threads > 0 ? o.threads : static_cast<int>(std::thread::hardware_concurrency());
-  threads = std::clamp(threads, 1, std::max(1, film.height));
-
-  std::vector<Guide> guide = denoise::MakeGuides(film);
-  if (o.regression && film.beauty_even.size() == n && film.beauty_odd.size() == n) {
-    std::vector<float> visibility(n, 0);
-    if (o.visibility_feature && film.visibility.size() == n) {
-      // The variance of the mean of n binary samples under a uniform prior on the fraction
-      // (the posterior's, so that n agreeing samples do not read as exact); a film without
-      // sample counts is taken as exact.
-      std::vector<float> v(n), var(n, 0);
-      for (size_t i = 0; i < n; ++i) {
-        v[i] = std::isfinite(film.visibility[i]) ? std::clamp(film.visibility[i], 0.0f, 1.0f) : 0;
-        const float s = film.sample_count.size() == n ? film.sample_count[i] : 0;
-        if (!(s > 0 && s < 1e30f)) continue;
-        const float m = (v[i] * s + 1) / (s + 2);
-        var[i] = m * (1 - m) / (s + 3);
-      }
-      visibility = denoise::SmoothOnSurfaces(film, guide, v, var, o.visibility_range,
-                                             o.visibility_radius, o, threads);
-    }
-    for (size_t i = 0; i < n; ++i)
-      guide[i].visibility = visibility[i];
-    return DenoiseHalves(film, guide, o, threads);
-  }
+  const int threads = Threads(film, o);
+  if (o.regression && film.beauty_even.size() == n && film.beauty_odd.size() == n)
+    return DenoiseHalves(film, HalfGuides(film, o, threads), o, threads);
+  const std::vector<Guide> guide = denoise::MakeGuides(film);
   Demodulated d = denoise::Demodulate(guide, film.beauty, film.variance, 1);
   if (o.firefly_sigma > 0) denoise::ClampFireflies(film, guide, o.firefly_sigma, threads, &d);
   denoise::EstimateVarianceSpatially(film, guide, o.spatial_variance_below_spp, o, threads, &d);
@@ -195,6 +220,53 @@ std::vector<Color> Denoise(const Film& film, const DenoiseOptions& o) {
   for (size_t i = 0; i < n; ++i)
     out[i] = d.c[i] * guide[i].demod;
   return out;
+}
+
+std::vector<float> DenoisedRelativeErrors(const Film& film, const DenoiseOptions& o,
+                                          float dark_floor, bool cross_validated) {
+  Validate(o);
+  const size_t n = film.beauty.size();
+  if (!(o.regression && film.beauty_even.size() == n && film.beauty_odd.size() == n) ||
+      !(dark_floor >= 0)) {
+    throw Error(
+        "denoise: the denoised error needs the regression stage, the film's half buffers and a "
+        "non-negative dark floor");
+  }
+  PH_CHECK(film.variance.size() == n && film.albedo.size() == n && film.depth.size() == n);
+  const int threads = Threads(film, o);
+  std::array<std::vector<Color>, 2> halves;
+  const std::vector<Color> out =
+      DenoiseHalves(film, HalfGuides(film, o, threads), o, threads, &halves);
+  // The variance of the luminance of the mean of two independent estimates X, Y is
+  // E[(X − Y)²] / 4, per channel weighted by the squared Rec.709 weights.
+  const Color w(0.2126f, 0.7152f, 0.0722f);
+  std::vector<float> var(n);
+  for (size_t i = 0; i < n; ++i) {
+    const Color d = halves[0][i] - halves[1][i];
+    var[i] = Dot(w * w, d * d) / 4;
+  }
+  var = BoxMean(var, film.width, film.height, 1, threads);
+  if (cross_validated) {
+    // With A, B independent, E[(F(A) − B)²] = E[(F(A) − μ)²] + Var B, and a half's variance
+    // is twice the full mean's (the variance AOV): the residual less it estimates F(A)'s
+    // squared error, bias included (Bitterli et al. 2016, §4), noisily, hence the 5×5 mean.
+    std::vector<float> cv(n);
+    for (size_t i = 0; i < n; ++i) {
+      const Color da = halves[0][i] - film.beauty_odd[i], db = halves[1][i] - film.beauty_even[i];
+      const Color r = 0.5f * (da * da + db * db) - 2.0f * film.variance[i];
+      const float v = Dot(w * w, r);
+      cv[i] = std::isfinite(v) ? v : 0.0f;
+    }
+    cv = BoxMean(cv, film.width, film.height, 2, threads);
+    for (size_t i = 0; i < n; ++i)
+      var[i] = std::max(var[i], cv[i]);
+  }
+  std::vector<float> e(n);
+  for (size_t i = 0; i < n; ++i) {
+    const float r = std::sqrt(std::max(var[i], 0.0f)) / (Luminance(out[i]) + dark_floor);
+    e[i] = std::isfinite(r) ? r : 0.0f;
+  }
+  return e;
 }
 
 }  // namespace ph::raytrace

@@ -70,4 +70,18 @@ DenoiseOptions FewSampleDenoiseOptions();
 // with each other. Throws ph::Error on bad options.
 std::vector<Color> Denoise(const Film& film, const DenoiseOptions& options = {});
 
+// Each pixel's relative error after denoising, for adaptive sampling driven by the denoiser
+// (RenderOptions::adaptive_errors): the two half buffers are denoised as Denoise does, each
+// with its own blend, and their disagreement, (X − Y)² / 4 of the luminance averaged over 3×3
+// pixels, estimates the variance of the denoised mean (X + Y) / 2; the error is its square
+// root over (the denoised luminance + dark_floor (W/(m²·sr))). It is large where the filters
+// fall back to the raw pixels (silhouettes, contacts, shadow edges) and small where they
+// smooth, unlike the beauty's own σ_mean. With cross_validated, the squared error is at least
+// the cross-validation residual (each half's blend against the other half's raw pixels, less
+// that half's variance, over 5×5 pixels), which also sees the filters' bias. film.width ×
+// film.height values, rows from the top. Throws ph::Error without the half buffers or the
+// regression stage, or on bad options.
+std::vector<float> DenoisedRelativeErrors(const Film& film, const DenoiseOptions& options,
+                                          float dark_floor, bool cross_validated = false);
+
 }  // namespace ph::raytrace

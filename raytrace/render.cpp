@@ -7,6 +7,7 @@
 #include <cmath>
 #include <thread>
 
+#include "core/check.h"
 #include "core/error.h"
 
 namespace ph::raytrace {
@@ -119,7 +120,9 @@ std::vector<float> RelativeErrors(const Film& film, float dark_floor) {
 // samples happened to agree does not stop beside a noisy one.
 int PlanPass(const Film& film, const std::vector<PixelSums>& sums, const RenderOptions& o,
              std::vector<int>* count) {
-  const std::vector<float> e = RelativeErrors(film, o.adaptive.dark_floor);
+  const std::vector<float> e =
+      o.adaptive_errors ? o.adaptive_errors(film) : RelativeErrors(film, o.adaptive.dark_floor);
+  PH_CHECK(e.size() == film.beauty.size());
   int active = 0;
   for (int y = 0; y < film.height; ++y) {
     for (int x = 0; x < film.width; ++x) {

@@ -2,6 +2,8 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
+#include <vector>
 
 #include "raytrace/camera.h"
 #include "raytrace/film.h"
@@ -51,6 +53,11 @@ struct RenderOptions {
   PathOptions path;
   FilterParams filter;
   AdaptiveOptions adaptive;
+  // Optional, with adaptive sampling: each pixel's relative error from the film so far
+  // (film.width × film.height values, e.g. the denoiser's own, raytrace::DenoisedRelativeErrors),
+  // used between passes in place of the beauty's σ_mean / (L + dark_floor) against
+  // adaptive.target_relative_error. It must depend only on the film (determinism).
+  std::function<std::vector<float>(const Film&)> adaptive_errors;
   ShutterOptions shutter;
 };
 

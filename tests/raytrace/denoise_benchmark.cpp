@@ -4,6 +4,8 @@
 //        raytrace_denoise_benchmark --compare REFERENCE.exr IMAGE.exr... (the R, G, B of each
 //        EXR, e.g. frames of `pianohands render`, against the reference's; IMAGE.exr:raw reads
 //        a denoised frame's raw.R, G, B)
+//        raytrace_denoise_benchmark --compare-corrected REF1.exr REF2.exr IMAGE.exr... (the same
+//        against two independent references, the error also corrected for their noise)
 //        raytrace_denoise_benchmark --denoise-exr FRAME.exr SPP OUT (a frame's raw beauty and
 //        AOVs denoised by the à-trous passes with the default options and no spatial variance
 //        and with FewSampleDenoiseOptions, as OUT_before/after.png, and the CPU time of each)
@@ -13,12 +15,15 @@
 // denoiser on 1024-spp AOVs (the most that prefiltering the features could give);
 // PH_HALVES=independent renders the raw runs as two independently seeded films of half the
 // samples, whose means are the half buffers; PH_ADAPTIVE="min_spp target max_spp" replaces
-// the adaptive runs' allocation; PH_DN and PH_REG (see Tuned) the denoiser's options.
+// the adaptive runs' allocation; PH_DN and PH_REG (see Tuned) the denoiser's options;
+// PH_DN_ADAPTIVE adds runs whose adaptive sampling follows the denoiser's own error
+// (DenoisedRelativeErrors; see its use below).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <ctime>
 #include <filesystem>
 #include <string>
@@ -389,8 +394,58 @@ int Compare(int argc, char** argv) {
   return 0;
 }
 
+// The same against two independent references R1, R2 of one frame, with each image's error
+// corrected for the references' own noise: against their mean R = (R1 + R2) / 2,
+// E[(x − R)²] = E[(x − μ)²] + Var R, and (R1 − R2)² / 4 is an unbiased estimate of Var R, so
+// relMSE_corrected = Σ [(x − R)² − (R1 − R2)² / 4] / (R² + 0.01) / (3 N). The line "reference
+// noise" is the subtracted term; SSIM is against R (uncorrected).
+int CompareCorrected(int argc, char** argv) {
+  int w = 0, h = 0, w2 = 0, h2 = 0;
+  const std::vector<Color> r1 = ReadRgb(argv[2], &w, &h), r2 = ReadRgb(argv[3], &w2, &h2);
+  if (w != w2 || h != h2) {
+    std::fprintf(stderr, "the references differ in size\n");
+    return 1;
+  }
+  std::vector<Color> ref(r1.size());
+  double noise = 0;
+  for (size_t i = 0; i < ref.size(); ++i) {
+    ref[i] = 0.5f * (r1[i] + r2[i]);
+    for (int c = 0; c < 3; ++c) {
+      const double d = r1[i][c] - r2[i][c];
+      noise += d * d / 4 / (ref[i][c] * ref[i][c] + 0.01);
+    }
+  }
+  noise /= 3.0 * ref.size();
+  std::printf("reference noise (subtracted) %11.3e; R1 vs R2 relMSE %11.3e\n", noise,
+              RelativeMse(r1, r2));
+  std::printf("%-60s %11s %11s %8s\n", "image", "relMSE", "corrected", "SSIM");
+  for (int i = 4; i < argc; ++i) {
+    const std::string arg = argv[i];
+    const bool raw = arg.size() > 4 && arg.substr(arg.size() - 4) == ":raw";
+    int iw = 0, ih = 0;
+    std::vector<Color> img;
+    if (raw) {
+      const Film film = ReadFrame(arg.substr(0, arg.size() - 4), 1);
+      img = film.beauty;
+      iw = film.width;
+      ih = film.height;
+    } else {
+      img = ReadRgb(arg, &iw, &ih);
+    }
+    if (iw != w || ih != h) {
+      std::fprintf(stderr, "%s: %dx%d, the references are %dx%d\n", argv[i], iw, ih, w, h);
+      return 1;
+    }
+    const double e = RelativeMse(img, ref);
+    std::printf("%-60s %11.3e %11.3e %8.4f\n", argv[i], e, e - noise, Ssim(img, ref, w, h));
+  }
+  return 0;
+}
+
 int Main(int argc, char** argv) {
   if (argc >= 4 && std::string(argv[1]) == "--compare") return Compare(argc, argv);
+  if (argc >= 5 && std::string(argv[1]) == "--compare-corrected")
+    return CompareCorrected(argc, argv);
   if (argc == 5 && std::string(argv[1]) == "--denoise-exr")
     return DenoiseExr(argv[2], std::atoi(argv[3]), argv[4]);
   Setup s;
@@ -486,6 +541,48 @@ int Main(int argc, char** argv) {
     if (std::getenv("PH_STAGES")) Stages(film, ref, s);
     std::snprintf(name, sizeof name, "adaptive_%.2f_denoised", target);
     WritePreview(s, name, film.denoised);
+  }
+  // Adaptive sampling driven by the denoiser's own error (DenoisedRelativeErrors), by
+  // PH_DN_ADAPTIVE="min_spp target max_spp [once [cv]]", several runs separated by ';' (once:
+  // the denoiser after the first pass alone; cv: DenoisedRelativeErrors's cross_validated).
+  if (const char* runs = std::getenv("PH_DN_ADAPTIVE")) {
+    for (const char* run = runs; run && *run;
+         run = std::strchr(run, ';') ? std::strchr(run, ';') + 1 : nullptr) {
+      RenderOptions o = Options(s, 1024);
+      o.adaptive.enabled = true;
+      int once = 0, cv = 0;
+      if (std::sscanf(run, "%d %f %d %d %d", &o.adaptive.min_spp, &o.adaptive.target_relative_error,
+                      &o.spp, &once, &cv) < 3)
+        break;
+      const DenoiseOptions dn = Tuned();
+      const float floor = o.adaptive.dark_floor;
+      // once: the denoiser runs after the first pass alone, and later passes scale its errors
+      // by sqrt(n0 / n), as the standard error of a mean falls.
+      std::vector<float> e0, n0;
+      o.adaptive_errors = [&dn, floor, once, cv, &e0, &n0](const Film& f) {
+        if (!once) return DenoisedRelativeErrors(f, dn, floor, cv != 0);
+        if (e0.empty()) {
+          e0 = DenoisedRelativeErrors(f, dn, floor, cv != 0);
+          n0 = f.sample_count;
+          return e0;
+        }
+        std::vector<float> e(e0.size());
+        for (size_t i = 0; i < e.size(); ++i)
+          e[i] = e0[i] * std::sqrt(n0[i] / f.sample_count[i]);
+        return e;
+      };
+      RenderStats st;
+      const std::clock_t cpu = std::clock();
+      Film film = Render(scene, camera, o, &st);
+      film.denoised = Denoise(film, dn);
+      char name[64];
+      std::snprintf(name, sizeof name, "dn-adaptive %d %.3f %d%s%s + dn", o.adaptive.min_spp,
+                    o.adaptive.target_relative_error, o.spp, once ? " once" : "", cv ? " cv" : "");
+      Report(name, film.denoised, ref, s, CpuSeconds(cpu), st.mean_spp);
+      std::snprintf(name, sizeof name, "dn_adaptive_%d_%.3f_%d", o.adaptive.min_spp,
+                    o.adaptive.target_relative_error, o.spp);
+      WritePreview(s, name, film.denoised);
+    }
   }
   if (s.quick) return 0;
 

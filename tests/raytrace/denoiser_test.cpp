@@ -6,6 +6,7 @@
 
 #include <unistd.h>
 
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -359,6 +360,78 @@ TEST(Denoiser, AnAdaptiveBlurredCroppedRenderDenoisesTheSameAtAnyThreadCount) {
           << x << ", " << y;
     }
   }
+}
+
+// The denoised error of a noiseless film is 0 (both halves denoise to the same image); that
+// of a noisy flat one is, in the mean, the denoised output's own error within a factor of 2.
+TEST(Denoiser, TheDenoisedErrorIsZeroWithoutNoiseAndTracksTheNoise) {
+  const auto albedo = [](int, int) { return Color(0.5f); };
+  const auto light = [](int, int) { return Color(1); };
+  const Synthetic clean = Make(albedo, light, kUp, 0, true);
+  for (const float e : DenoisedRelativeErrors(clean.film, {}, 0.02f))
+    ASSERT_EQ(e, 0);
+  const Synthetic noisy = Make(albedo, light, kUp, 0.1f, true);
+  const std::vector<float> e = DenoisedRelativeErrors(noisy.film, {}, 0);
+  const std::vector<Color> out = Denoise(noisy.film);
+  double estimated = 0, actual = 0;
+  for (size_t i = 0; i < e.size(); ++i) {
+    ASSERT_TRUE(std::isfinite(e[i]));
+    const double l = Luminance(out[i]), d = l - Luminance(noisy.truth[i]);
+    estimated += e[i] * l * e[i] * l;
+    actual += d * d;
+  }
+  EXPECT_GT(estimated, 0);
+  EXPECT_GT(estimated, actual / 2) << estimated << " vs " << actual;
+  EXPECT_LT(estimated, actual * 2) << estimated << " vs " << actual;
+  // Without the half buffers there is nothing to compare.
+  const Synthetic single = Make(albedo, light, kUp, 0.1f, false);
+  EXPECT_THROW(DenoisedRelativeErrors(single.film, {}, 0.02f), Error);
+}
+
+// RenderOptions::adaptive_errors replaces the beauty's error between passes: a pixel goes on
+// while an error of its 3×3 neighbourhood is above the target, so errors above it in the
+// columns x < 8 alone give spp to the columns x < 9 and min_spp to the rest, in one pass more.
+TEST(Denoiser, AdaptiveSamplingFollowsTheGivenErrors) {
+  Scene scene;
+  testing::BuildDenoiseScene(&scene);
+  scene.Commit();
+  const Camera camera(testing::DenoiseSceneCamera(), 24, 12);
+  RenderOptions o;
+  o.width = 24;
+  o.height = 12;
+  o.spp = 16;
+  o.threads = 2;
+  o.path.max_depth = 2;
+  o.adaptive.enabled = true;
+  o.adaptive.min_spp = 4;
+  o.adaptive.target_relative_error = 0.5f;
+  int calls = 0;
+  o.adaptive_errors = [&calls](const Film& f) {
+    ++calls;
+    std::vector<float> e(f.beauty.size(), 0);
+    for (int y = 0; y < f.height; ++y) {
+      for (int x = 0; x < 8; ++x)
+        e[f.Index(x, y)] = 1;
+    }
+    return e;
+  };
+  RenderStats stats;
+  const Film film = Render(scene, camera, o, &stats);
+  EXPECT_EQ(stats.passes, 3);  // 4, 8 and 16 samples
+  EXPECT_EQ(calls, 3);
+  for (int y = 0; y < o.height; ++y) {
+    for (int x = 0; x < o.width; ++x)
+      ASSERT_EQ(film.sample_count[film.Index(x, y)], x < 9 ? 16 : 4) << x << ", " << y;
+  }
+  // The denoiser's own errors drive it without a crash and deterministically.
+  const DenoiseOptions d;
+  o.adaptive_errors = [&d](const Film& f) { return DenoisedRelativeErrors(f, d, 0.02f); };
+  o.adaptive.target_relative_error = 0.05f;
+  const Film a = Render(scene, camera, o);
+  o.threads = 1;
+  const Film b = Render(scene, camera, o);
+  EXPECT_EQ(a.sample_count, b.sample_count);
+  EXPECT_EQ(std::memcmp(a.beauty.data(), b.beauty.data(), a.beauty.size() * sizeof(Color)), 0);
 }
 
 TEST(Denoiser, BadOptionsAreErrors) {
