@@ -45,7 +45,9 @@ Color TracePath(const Scene& scene, Ray ray, Sampler& sampler, const PathOptions
   RayCounts local;
   const auto& lights = scene.lights();
   const int num_lights = static_cast<int>(lights.size());
-  const float select_pdf = num_lights > 0 ? 1.0f / num_lights : 0;
+  const bool all_lights = options.sample_all_lights;
+  // The probability that next-event estimation samples a given light.
+  const float select_pdf = all_lights ? 1.0f : num_lights > 0 ? 1.0f / num_lights : 0;
 
   Color radiance(0), beta(1);
   float eta_scale = 1;
@@ -97,11 +99,12 @@ Color TracePath(const Scene& scene, Ray ray, Sampler& sampler, const PathOptions
                                : Bsdf(lobe, Frame::FromZ(hit->ns), hit->ng).Albedo();
       *first = FirstHit{true, hit->p, hit->ns, albedo, hit->object, hit->material};
     }
-    // Next-event estimation: one light, chosen uniformly, MIS-weighted against the BSDF.
-    auto add_direct = [&](const Bsdf& b, const SurfaceHit& at, const Vec3& wo_at) {
-      const bool record = std::exchange(record_visibility, false) && segments == 1;
-      if (b.IsSpecular() || num_lights == 0) return;
-      const int li = std::min(static_cast<int>(sampler.Get1D() * num_lights), num_lights - 1);
+    // Next-event estimation: every light (or one, chosen uniformly), MIS-weighted against
+    // the BSDF. All lights share the vertex's BSDF and cost a shadow ray each, cheaper than
+    // the closest hit a path segment takes.
+    // `visibility_weight` is what reaching the light adds to first->visibility (0: nothing).
+    auto sample_light = [&](const Bsdf& b, const SurfaceHit& at, const Vec3& wo_at, int li,
+                            float visibility_weight) {
       const Light& light = *lights[li];
       const auto ls = light.Sample(at.p, sampler.Get2D());
       if (!ls || IsBlack(ls->L) || !(ls->pdf > 0)) return;
@@ -113,10 +116,23 @@ Color TracePath(const Scene& scene, Ray ray, Sampler& sampler, const PathOptions
       const Ray shadow{OffsetRayOrigin(at.p, at.ng, ls->wi), ls->wi, tmax, ray.time};
       ++local.shadow;
       if (ShadowBlocked(scene, shadow, li)) return;
-      if (record) first->visibility = 1;
+      if (visibility_weight > 0) first->visibility += visibility_weight;
       const float light_pdf = select_pdf * ls->pdf;
       const float w = ls->delta ? 1 : PowerHeuristic(light_pdf, bsdf_pdf);
       radiance += beta * f * ls->L * (w / light_pdf);
+    };
+    auto add_direct = [&](const Bsdf& b, const SurfaceHit& at, const Vec3& wo_at) {
+      // The first hit's light samples feed the visibility AOV: the fraction of the lights
+      // reached, the same in the mean as one uniformly chosen light reached or not.
+      const bool record = std::exchange(record_visibility, false) && segments == 1;
+      if (b.IsSpecular() || num_lights == 0) return;
+      if (all_lights) {
+        for (int li = 0; li < num_lights; ++li)
+          sample_light(b, at, wo_at, li, record ? 1.0f / num_lights : 0.0f);
+      } else {
+        const int li = std::min(static_cast<int>(sampler.Get1D() * num_lights), num_lights - 1);
+        sample_light(b, at, wo_at, li, record ? 1.0f : 0.0f);
+      }
     };
 
     // Subsurface scattering: the surface's highlight takes its light sample every time; then

@@ -13,6 +13,10 @@ struct PathOptions {
   int max_depth = 8;
   // Russian roulette starts after this many segments.
   int rr_min_depth = 3;
+  // Next-event estimation: true takes one sample and one shadow ray of every light at each
+  // vertex, each MIS-weighted against the BSDF; false picks one light uniformly. Both are
+  // unbiased (Render.OneLightAndAllLightsAgreeInTheMean).
+  bool sample_all_lights = true;
 };
 
 // What the first hit of a camera path was, for the AOVs.
@@ -23,8 +27,9 @@ struct FirstHit {
   Color albedo;
   int object = -1;
   int material = -1;
-  // 1 when the first hit's light sample reached its light unoccluded, else 0 (the
-  // denoiser's visibility feature; see Film::visibility).
+  // The fraction of the first hit's light samples that reached their lights unoccluded: 0 or
+  // 1 with one light sampled, k / (number of lights) with all (the same mean; the denoiser's
+  // visibility feature, see Film::visibility).
   float visibility = 0;
 };
 

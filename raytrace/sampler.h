@@ -181,7 +181,7 @@ class Sampler {
   uint32_t dimension_ = 0;
   // Bit d: seeds_[d] holds the seeds of a 1-D (2-D) draw at dimension d for this pixel.
   uint32_t cached_1d_ = 0, cached_2d_ = 0;
-  std::array<DimensionSeeds, kStratifiedDimensions> seeds_;
+  std::array<DimensionSeeds, kStratifiedDimensions> seeds_{};
 };
 
 }  // namespace ph::raytrace

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <ctime>
 #include <random>
+#include <string>
 #include <thread>
 
 #include "raytrace/render.h"
@@ -151,6 +152,59 @@ void BM_RawOnly(benchmark::State& state) {
     benchmark::DoNotOptimize(scene.bvh().IntersectRaw(rays));
 }
 BENCHMARK(BM_RawOnly)->Iterations(1)->Unit(benchmark::kMillisecond);
+
+// Next-event estimation of one light (chosen uniformly) against every light at each vertex:
+// the relative MSE against a high-spp reference times the CPU seconds it took (lower is
+// better: the noise at equal CPU time), on the benchmark scene, both at the same spp.
+// Arguments: image side, samples per pixel; the reference takes 128 times as many.
+double RelMse(const Film& a, const Film& ref) {
+  double e = 0;
+  for (size_t i = 0; i < a.beauty.size(); ++i) {
+    for (int c = 0; c < 3; ++c) {
+      const double d = a.beauty[i][c] - ref.beauty[i][c];
+      e += d * d / (ref.beauty[i][c] * ref.beauty[i][c] + 1e-2);
+    }
+  }
+  return e / (3.0 * a.beauty.size());
+}
+
+void BM_LightSamplingEfficiency(benchmark::State& state) {
+  Scene scene;
+  BuildBenchmarkScene(&scene, {});
+  RenderOptions o;
+  o.width = o.height = static_cast<int>(state.range(0));
+  const Camera camera(testing::CornellCamera(), o.width, o.height);
+  o.spp = static_cast<int>(state.range(1)) * 128;
+  o.seed = 99;
+  o.path.sample_all_lights = true;
+  const Film ref = Render(scene, camera, o);
+  o.spp = static_cast<int>(state.range(1));
+  double eff[2] = {0, 0};
+  for (auto _ : state) {
+    for (int all = 0; all < 2; ++all) {
+      o.path.sample_all_lights = all == 1;
+      double mse = 0, cpu = 0;
+      RenderStats stats;
+      constexpr int kSeeds = 4;
+      for (uint32_t seed = 1; seed <= kSeeds; ++seed) {
+        o.seed = seed;
+        const double cpu0 = CpuSeconds();
+        const Film f = Render(scene, camera, o, &stats);
+        cpu += CpuSeconds() - cpu0;
+        mse += RelMse(f, ref) / kSeeds;
+      }
+      const char* name = all ? "all" : "one";
+      state.counters[std::string("relmse_") + name] = mse;
+      state.counters[std::string("cpu_s_") + name] = cpu / kSeeds;
+      state.counters[std::string("rays_per_sample_") + name] =
+          static_cast<double>(stats.TotalRays()) / (o.width * o.height * o.spp);
+      eff[all] = mse * cpu;
+    }
+  }
+  // Below 1: sampling every light gives less noise per CPU second.
+  state.counters["all_over_one"] = eff[1] / eff[0];
+}
+BENCHMARK(BM_LightSamplingEfficiency)->Args({128, 16})->Iterations(1)->Unit(benchmark::kSecond);
 
 void BM_BuildScene100k(benchmark::State& state) {
   for (auto _ : state) {

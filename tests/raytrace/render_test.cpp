@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <string>
 
@@ -278,6 +279,60 @@ TEST(Analytic, OnePixelCameraSeesAKnownRadiance) {
   away.look_at = {0, 0, 2};
   const Film film2 = Render(scene, Camera(away, 1, 1), Small(1, 8));
   EXPECT_FLOAT_EQ(film2.beauty[0].y, 0.25f);
+}
+
+// A diffuse floor and a glossy sphere under a softbox and a sky: two lights that next-event
+// estimation can sample one at a time or both at every vertex.
+Film TwoLightFilm(bool all_lights, uint32_t seed) {
+  Scene scene;
+  MaterialParams grey;
+  grey.name = "grey";
+  grey.base_color = Color(0.6f);
+  scene.AddMesh(MakeFloor(8, 0, scene.AddMaterial(Material(grey))));
+  scene.AddMesh(MakeSphere({0, 0.4f, 0}, 0.4f, 48, 24,
+                           scene.AddMaterial(Material(GlossyPlastic({0.7f, 0.3f, 0.2f})))));
+  scene.AddLight(MakeRectLight({-0.5f, 1.6f, -0.5f}, {1, 0, 0}, {0, 0, 1}, Color(5)));
+  scene.AddLight(MakeGradientEnvironment({0.3f, 0.35f, 0.5f}, Color(0.4f), Color(0.1f)));
+  scene.Commit();
+  RenderOptions o = Small(32, 16);
+  o.path.max_depth = 4;
+  o.path.sample_all_lights = all_lights;
+  o.seed = seed;
+  CameraParams cp = LookingAtOrigin(2.5f, 50);
+  cp.eye = {0, 1.2f, 2.2f};
+  cp.look_at = {0, 0.3f, 0};
+  return Render(scene, Camera(cp, o.width, o.height), o);
+}
+
+TEST(Render, OneLightAndAllLightsAgreeInTheMean) {
+  // Both estimators are unbiased: the per-pixel differences of two independent renders have
+  // mean zero (a t-test over the pixels; the scene's content cancels in the difference).
+  const Film one = TwoLightFilm(false, 1), all = TwoLightFilm(true, 2);
+  for (int c = 0; c < 3; ++c) {
+    double s = 0, s2 = 0, mean_one = 0;
+    const size_t n = one.beauty.size();
+    for (size_t i = 0; i < n; ++i) {
+      const double d = static_cast<double>(one.beauty[i][c]) - all.beauty[i][c];
+      s += d;
+      s2 += d * d;
+      mean_one += one.beauty[i][c] / n;
+    }
+    const double m = s / n, se = std::sqrt(std::max(0.0, s2 / n - m * m) / (n - 1));
+    EXPECT_GT(mean_one, 0.05) << "channel " << c;
+    EXPECT_LT(std::abs(m), 4 * se) << "channel " << c << ": mean difference " << m;
+  }
+  // The visibility AOV (one light reached or not, or the fraction of both reached) too.
+  double s = 0, s2 = 0, mean_one = 0;
+  const size_t n = one.visibility.size();
+  for (size_t i = 0; i < n; ++i) {
+    const double d = static_cast<double>(one.visibility[i]) - all.visibility[i];
+    s += d;
+    s2 += d * d;
+    mean_one += one.visibility[i] / n;
+  }
+  const double m = s / n, se = std::sqrt(std::max(0.0, s2 / n - m * m) / (n - 1));
+  EXPECT_GT(mean_one, 0.2);
+  EXPECT_LT(std::abs(m), 4 * se) << "visibility: mean difference " << m;
 }
 
 Film CornellFilm(int threads, uint32_t seed) {

@@ -91,6 +91,36 @@ TEST(Sampler, TwoDimensionalPointsAreStratified) {
   }
 }
 
+// A padded pair deeper in the path (its own index shuffle and scramble) at the sample counts
+// renders use: 16 and 64 points of it fill every elementary interval of area 1/n exactly once
+// (n × 1, n/2 × 2, ..., 1 × n), the (0,2)-sequence's stratification at every aspect.
+TEST(Sampler, PaddedPairsAreStratifiedAt16And64Samples) {
+  for (const int n : {16, 64}) {
+    for (int pixel = 0; pixel < 8; ++pixel) {
+      Sampler s(7, 3);
+      std::vector<Vec2> points;
+      for (uint32_t i = 0; i < static_cast<uint32_t>(n); ++i) {
+        s.StartPixelSample(pixel, 2 * pixel, i);
+        s.Get2D();
+        s.Get2D();
+        s.Get1D();
+        s.Get2D();  // dimensions 5 and 6
+        s.Get1D();
+        points.push_back(s.Get2D());  // dimensions 8 and 9
+      }
+      for (int cols = 1; cols <= n; cols *= 2) {
+        const int rows = n / cols;
+        std::set<int> cells;
+        for (const Vec2& p : points) {
+          cells.insert(static_cast<int>(p.y * rows) * cols + static_cast<int>(p.x * cols));
+        }
+        EXPECT_EQ(cells.size(), static_cast<size_t>(n))
+            << n << " samples, pixel " << pixel << ", " << cols << " x " << rows;
+      }
+    }
+  }
+}
+
 TEST(Sampler, DimensionsAreDecorrelated) {
   // Sample correlation between dimension 0 and 2 over many points is near zero.
   Sampler s(3, 0);
