@@ -288,6 +288,27 @@ void VisitMaterial(Io& io, T& m) {
 }
 
 template <typename Io, typename T>
+void VisitSkinRelief(Io& io, T& r) {
+  io.Bool("enabled", &r.enabled);
+  io.Number("dorsal_depth_m", &r.dorsal_depth_m, 0, 0.001);
+  io.Number("dorsal_width_m", &r.dorsal_width_m, 0.0001, 0.005);
+  io.Integer("dorsal_count", &r.dorsal_count, 0, 6);
+  io.Number("dorsal_spacing_m", &r.dorsal_spacing_m, 0.00005, 0.005);
+  io.Number("mcp_depth_m", &r.mcp_depth_m, 0, 0.001);
+  io.Integer("mcp_count", &r.mcp_count, 0, 6);
+  io.Number("palmar_depth_m", &r.palmar_depth_m, 0, 0.001);
+  io.Number("palmar_width_m", &r.palmar_width_m, 0.0001, 0.005);
+  io.Number("palm_line_depth_m", &r.palm_line_depth_m, 0, 0.001);
+  io.Number("palm_line_width_m", &r.palm_line_width_m, 0.0001, 0.005);
+  io.Number("pore_depth_m", &r.pore_depth_m, 0, 0.001);
+  io.Number("pore_size_m", &r.pore_size_m, 0.00005, 0.005);
+  io.Number("fine_depth_m", &r.fine_depth_m, 0, 0.001);
+  io.Number("fine_size_m", &r.fine_size_m, 0.00005, 0.005);
+  io.Number("cavity_darkening", &r.cavity_darkening, 0, 1);
+  io.Validate([&] { scene::ValidateSkinRelief(r); });
+}
+
+template <typename Io, typename T>
 void VisitPiano(Io& io, T& p) {
   io.Number("white_bevel_m", &p.white_bevel_m, 0, 0.005);
   io.Number("black_bevel_m", &p.black_bevel_m, 0, 0.005);
@@ -420,7 +441,10 @@ void VisitScene(Io& io, T& o) {
   io.Table("studio", [&](auto& t) { VisitStudio(t, o.studio); });
   io.Table("cameras", [&](auto& t) { VisitCameras(t, o.cameras); });
   io.Table("player", [&](auto& t) {
-    t.Table("skin", [&](auto& m) { VisitMaterial(m, o.skin); });
+    t.Table("skin", [&](auto& m) {
+      VisitMaterial(m, o.skin);
+      m.Table("relief", [&](auto& r) { VisitSkinRelief(r, o.skin_relief); });
+    });
     t.Table("nail", [&](auto& m) { VisitMaterial(m, o.nail); });
     t.Table("sleeve", [&](auto& m) { VisitMaterial(m, o.sleeve); });
   });

@@ -3,6 +3,7 @@ add_library(ph_raytrace
   bsdf.cpp
   bsdf_dielectric.cpp
   bsdf_lobes.cpp
+  bump.cpp
   camera.cpp
   denoise_atrous.cpp
   denoise_regression.cpp

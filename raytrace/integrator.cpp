@@ -4,6 +4,7 @@
 #include <limits>
 #include <utility>
 
+#include "raytrace/bump.h"
 #include "raytrace/subsurface.h"
 
 namespace ph::raytrace {
@@ -90,7 +91,10 @@ Color TracePath(const Scene& scene, Ray ray, Sampler& sampler, const PathOptions
     if (segments >= options.max_depth) break;
 
     // The BSDF at the hit.
-    const TextureContext ctx{hit->p, hit->uv};
+    // Bump mapping tilts the shading normal (lobes, walk entry, normal AOV) of materials that
+    // have one; others are left bit for bit.
+    ApplyBump(material, -ray.d, &*hit);
+    const TextureContext ctx{hit->p, hit->uv, hit->p_rest};
     Lobe lobe = material.MakeLobe(ctx);
     Vec3 wo = -ray.d;
     if (first && segments == 1) {
@@ -152,6 +156,7 @@ Color TracePath(const Scene& scene, Ray ray, Sampler& sampler, const PathOptions
         if (!exit) break;
         beta *= exit->weight * ((1 - fresnel) / (1 - p_surface));
         hit = exit->hit;
+        ApplyBump(scene.material(hit->material), hit->ng, &*hit);
         lobe = DiffuseLobe{Color(1)};
         wo = hit->ns;
       }

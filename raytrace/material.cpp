@@ -48,6 +48,9 @@ Material::Material(const MaterialParams& params) : params_(params) {
       Bad(p, "subsurface radii must be positive (m)");
     }
   }
+  if (p.bump && !(std::isfinite(p.bump_scale) && p.bump_step_m > 0 && p.bump_step_m < 0.01f)) {
+    Bad(p, "bump needs a finite scale and a difference step in (0, 0.01) m");
+  }
   constant_base_ = !params_.base;
   if (!params_.base) params_.base = MakeConstantTexture(p.base_color);
   alpha_ = p.roughness * p.roughness;

@@ -59,6 +59,14 @@ struct MaterialParams {
   Color conductor_k{3.983f, 2.385f, 1.603f};
   Color emission{0, 0, 0};
   SubsurfaceParams subsurface;  // kSkin only
+  // Bump mapping (raytrace/bump.h): when set, the shading normal is tilted by the gradient of
+  // bump_scale times this texture's x, a height in metres along the outward normal looked up at
+  // the hit's rest position (TextureContext::p_rest), for every lobe and the skin's walk exit.
+  // Its gradient is Texture::RestGradient at bump_step_m (m). Meshes without rest positions are
+  // not bumped.
+  std::shared_ptr<const Texture> bump;
+  float bump_scale = 1;
+  float bump_step_m = 2e-5f;
 };
 
 class Material {
@@ -70,6 +78,7 @@ class Material {
   const Color& emission() const { return params_.emission; }
   bool IsEmissive() const { return !IsBlack(params_.emission); }
   const MaterialParams& params() const { return params_; }
+  bool HasBump() const { return params_.bump != nullptr; }
   // True for kSkin with a subsurface mode: MakeLobe then gives the surface's specular
   // reflection only, and the light it transmits takes a random walk through Medium().
   bool HasSubsurface() const {

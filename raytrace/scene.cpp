@@ -48,6 +48,12 @@ void Scene::Validate(const TriangleMesh& mesh) const {
   }
   if (!mesh.normals.empty() && mesh.normals.size() != n) throw Error("mesh: normal count");
   if (!mesh.uvs.empty() && mesh.uvs.size() != n) throw Error("mesh: uv count");
+  if (!mesh.rest_positions.empty() && mesh.rest_positions.size() != n) {
+    throw Error("mesh: rest position count");
+  }
+  for (const Vec3& p : mesh.rest_positions) {
+    if (!IsFinite(p)) throw Error("mesh: non-finite rest position");
+  }
   for (uint32_t i : mesh.indices) {
     if (i >= n) throw Error("mesh: index " + std::to_string(i) + " out of range");
   }
@@ -221,6 +227,7 @@ void Scene::BuildHitTargets() {
                   inst ? top.index : -1, inst ? inst->material : m.material,
                   inst ? -1 : mesh_light_[mesh_id]});
     if (!meshes_[mesh_id].steps.empty()) hit_targets_.back().motion = &meshes_[mesh_id];
+    if (!m.rest_positions.empty()) hit_targets_.back().rest = m.rest_positions.data();
   }
 }
 
@@ -264,6 +271,10 @@ std::optional<SurfaceHit> Scene::Intersect(const Ray& ray) const {
     p = b0 * tri.p[0] + b1 * tri.p[1] + b2 * tri.p[2];
     ng = Cross(tri.p[1] - tri.p[0], tri.p[2] - tri.p[0]);
     ns = m.normals ? b0 * tri.n[0] + b1 * tri.n[1] + b2 * tri.n[2] : ng;
+    if (m.rest) {
+      h.edge[0] = tri.p[1] - tri.p[0];
+      h.edge[1] = tri.p[2] - tri.p[0];
+    }
     if (m.uvs) {
       h.uv = {b0 * tri.uv[0].x + b1 * tri.uv[1].x + b2 * tri.uv[2].x,
               b0 * tri.uv[0].y + b1 * tri.uv[1].y + b2 * tri.uv[2].y};
@@ -276,6 +287,10 @@ std::optional<SurfaceHit> Scene::Intersect(const Ray& ray) const {
     if (!m.motion) {
       p = b0 * m.positions[i0] + b1 * m.positions[i1] + b2 * m.positions[i2];
       ng = Cross(m.positions[i1] - m.positions[i0], m.positions[i2] - m.positions[i0]);
+      if (m.rest) {
+        h.edge[0] = m.positions[i1] - m.positions[i0];
+        h.edge[1] = m.positions[i2] - m.positions[i0];
+      }
       ns = ng;
       if (m.normals) ns = b0 * m.normals[i0] + b1 * m.normals[i1] + b2 * m.normals[i2];
     } else {
@@ -288,6 +303,10 @@ std::optional<SurfaceHit> Scene::Intersect(const Ray& ray) const {
                  v2 = at(m.motion->steps, i2);
       p = b0 * v0 + b1 * v1 + b2 * v2;
       ng = Cross(v1 - v0, v2 - v0);
+      if (m.rest) {
+        h.edge[0] = v1 - v0;
+        h.edge[1] = v2 - v0;
+      }
       ns = ng;
       if (!m.motion->normal_steps.empty()) {
         const auto& n = m.motion->normal_steps;
@@ -316,10 +335,27 @@ std::optional<SurfaceHit> Scene::Intersect(const Ray& ray) const {
     p = X_WM.Point(p);
     ng = X_MW.TransposedVector(ng);
     ns = X_MW.TransposedVector(ns);
+    if (m.rest) {
+      h.edge[0] = X_WM.Vector(h.edge[0]);
+      h.edge[1] = X_WM.Vector(h.edge[1]);
+    }
   } else if (inst) {
     p = inst->X_WM.Point(p);
     ng = inst->X_MW.TransposedVector(ng);
     ns = inst->X_MW.TransposedVector(ns);
+    if (m.rest) {
+      h.edge[0] = inst->X_WM.Vector(h.edge[0]);
+      h.edge[1] = inst->X_WM.Vector(h.edge[1]);
+    }
+  }
+  if (m.rest) {
+    // Rest attributes for bump mapping (raytrace/bump.h), read only for meshes that have them.
+    const uint32_t* tri = m.indices + 3 * static_cast<size_t>(raw.primitive);
+    const Vec3 &r0 = m.rest[tri[0]], &r1 = m.rest[tri[1]], &r2 = m.rest[tri[2]];
+    h.has_rest = true;
+    h.p_rest = b0 * r0 + b1 * r1 + b2 * r2;
+    h.rest_edge[0] = r1 - r0;
+    h.rest_edge[1] = r2 - r0;
   }
   h.p = p;
   // Embree does not report degenerate triangles, but guard the normal all the same.

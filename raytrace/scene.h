@@ -22,6 +22,10 @@ struct TriangleMesh {
   std::vector<Vec3> normals;
   std::vector<Vec2> uvs;
   std::vector<uint32_t> indices;
+  // Optional rest positions (m, the frame the mesh was modelled in; same count as positions, or
+  // empty), fixed for the mesh's life (UpdateMesh leaves them): what procedural detail that moves
+  // with a deforming surface is looked up at (SurfaceHit::p_rest, bump mapping).
+  std::vector<Vec3> rest_positions;
   int material = 0;
   // Vertices change every frame: the BVH is refitted rather than rebuilt.
   bool deformable = false;
@@ -49,6 +53,13 @@ struct SurfaceHit {
   int object = 0;
   int light = -1;
   float time = 0;  // the ray's time, for the rays that continue from here
+  // When the mesh has rest positions: the hit's rest position (m, rest frame) and the
+  // triangle's edges v1 − v0 and v2 − v0 in the rest frame (m) and in W (m) at the ray's time,
+  // the rest-to-world tangent map bump mapping takes (raytrace/bump.h). has_rest false otherwise.
+  bool has_rest = false;
+  Vec3 p_rest;
+  Vec3 rest_edge[2];
+  Vec3 edge[2];
 };
 
 // Moves p off its surface along ng (Wächter & Binder, "A Fast and Robust Method for Avoiding
@@ -149,6 +160,7 @@ class Scene {
     int material;
     int light;
     const MeshEntry* motion = nullptr;  // set when the mesh has time steps
+    const Vec3* rest = nullptr;         // the mesh's rest positions, null when it has none
   };
   void Validate(const TriangleMesh& mesh) const;
   void BuildMeshLights();

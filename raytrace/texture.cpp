@@ -10,6 +10,18 @@
 #include "raytrace/sampler.h"
 
 namespace ph::raytrace {
+
+Vec3 Texture::RestGradient(const TextureContext& ctx, float step_m) const {
+  Vec3 g;
+  for (int a = 0; a < 3; ++a) {
+    TextureContext hi = ctx, lo = ctx;
+    hi.p_rest[a] += step_m;
+    lo.p_rest[a] -= step_m;
+    // The step as the floats took it, not as asked.
+    g[a] = (Eval(hi).x - Eval(lo).x) / (hi.p_rest[a] - lo.p_rest[a]);
+  }
+  return g;
+}
 namespace {
 
 class ConstantTexture final : public Texture {

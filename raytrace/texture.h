@@ -10,10 +10,12 @@
 namespace ph::raytrace {
 
 // Where a texture is looked up: p is the world-space hit point (m), uv the mesh's texture
-// coordinates (unitless, image origin at the bottom-left, repeating).
+// coordinates (unitless, image origin at the bottom-left, repeating), p_rest the hit's rest
+// position (m, the mesh's rest frame; the origin when the mesh has no rest positions).
 struct TextureContext {
   Vec3 p;
   Vec2 uv;
+  Vec3 p_rest;
 };
 
 class Texture {
@@ -21,6 +23,11 @@ class Texture {
   virtual ~Texture() = default;
   // Linear RGB, a reflectance in [0, 1] for colour textures.
   virtual Color Eval(const TextureContext& ctx) const = 0;
+  // The gradient of Eval(ctx).x with respect to ctx.p_rest (the texture's unit per metre, in
+  // the rest frame), for height fields (bump mapping, raytrace/bump.h). By default a central
+  // difference at step_m along each rest axis (six lookups); procedural height fields may
+  // override it with their analytic gradient.
+  virtual Vec3 RestGradient(const TextureContext& ctx, float step_m) const;
 };
 
 std::shared_ptr<const Texture> MakeConstantTexture(const Color& c);

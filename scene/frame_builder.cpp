@@ -11,6 +11,7 @@
 #include "scene/camera_rig.h"
 #include "scene/played_range.h"
 #include "scene/skeleton.h"
+#include "scene/skin_relief.h"
 #include "scene/studio.h"
 #include "solver/kinematics.h"
 
@@ -111,13 +112,24 @@ void FrameBuilder::AddArm(const solver::ArmModel& model, Arm* arm) {
                                                    sleeve.bone_hint, segments, options_.weights),
                                 options_.skinning);
 
-  const int skin_material = scene_->AddMaterial(raytrace::Material(options_.look.skin));
+  // The skin's wrinkles, creases and pores: a height field over the rest mesh, bump-mapped.
+  raytrace::MaterialParams skin_params = options_.look.skin;
+  const bool relief = options_.look.skin_relief.enabled;
+  if (relief) {
+    auto height = std::make_shared<const SkinRelief>(model, options_.look.skin_relief);
+    if (options_.look.skin_relief.cavity_darkening > 0) {
+      skin_params.base = MakeCreasedSkinTexture(skin_params.base, skin_params.base_color, height);
+    }
+    skin_params.bump = std::move(height);
+  }
+  const int skin_material = scene_->AddMaterial(raytrace::Material(skin_params));
   const int nail_material = scene_->AddMaterial(raytrace::Material(options_.look.nail));
   const int sleeve_material = scene_->AddMaterial(raytrace::Material(options_.look.sleeve));
   raytrace::TriangleMesh skin_mesh = ToTriangleMesh(skin, skin_material, true);
   raytrace::TriangleMesh sleeve_mesh = ToTriangleMesh(sleeve, sleeve_material, true);
   // Skin and nail detail baked on the rest meshes rides along as uv (scene/look.h).
   skin_mesh.uvs = SkinDetailCoordinates(skin, segments, options_.look.skin.texture);
+  if (relief) skin_mesh.rest_positions = skin.positions;  // K, where SkinRelief lives
   sleeve_mesh.uvs = SleeveCoordinates(sleeve, segments, options_.look.sleeve.texture);
   if (!IsIdentity(options_.X_WK)) {
     ToWorld(options_.X_WK, &skin_mesh.positions, &skin_mesh.normals);

@@ -10,6 +10,7 @@
 #include "raytrace/vec.h"
 #include "scene/body_mesh.h"
 #include "scene/skeleton.h"
+#include "scene/skin_relief.h"
 
 namespace ph::scene {
 
@@ -309,6 +310,8 @@ struct SceneOptions {
   StudioOptions studio;
   CameraRigOptions cameras;
   MaterialSpec skin = SkinSpec();
+  // [player.skin.relief]: the skin's wrinkles, creases and pores, bump-mapped (scene/skin_relief.h)
+  SkinReliefOptions skin_relief;
   MaterialSpec nail = NailSpec();
   MaterialSpec sleeve = SleeveSpec();
 };

@@ -14,6 +14,7 @@ ph_add_test(raytrace_test
   denoiser_test.cpp
   subsurface_test.cpp
   motion_blur_test.cpp
+  bump_test.cpp
   LIBS ph_raytrace_test_scenes PkgConfig::OIIO)
 
 # χ² tests of every BSDF and the golden images: seconds in release, slow under ASan.
