@@ -566,7 +566,7 @@ RenderPresets DefaultRenderPresets() {
   RenderPreset film;
   film.width = 1920;
   film.height = 1080;
-  film.spp = 32;
+  film.spp = 24;
   film.max_depth = 8;
   film.fps = 30;
   film.denoise = true;

@@ -40,7 +40,7 @@ TEST(RenderPresets, BundledFileEqualsThePresetsInCode) {
   EXPECT_EQ(preview.spp, 2);
   EXPECT_TRUE(preview.denoise);
   EXPECT_EQ(preview.skin, Skin::kSurface);
-  EXPECT_EQ(file.at("film").spp, 32);
+  EXPECT_EQ(file.at("film").spp, 24);
   EXPECT_TRUE(file.at("film").denoise);
   EXPECT_EQ(file.at("film").shutter_deg, 180.0);
   EXPECT_EQ(file.at("preview").shutter_deg, 0.0);
@@ -85,7 +85,7 @@ TEST(RenderPresets, WrittenPresetsReadBackTheSame) {
   EXPECT_EQ(back.at("preview").adaptive.target_relative_error, 0.05f);
   EXPECT_EQ(back.at("test").skin, Skin::kSurface);
   EXPECT_EQ(back.at("wide").width, 2560);
-  EXPECT_EQ(back.at("wide").spp, 32);
+  EXPECT_EQ(back.at("wide").spp, 24);
 }
 
 TEST(RenderPresets, BadFilesFailAtTheirLineAndColumn) {
