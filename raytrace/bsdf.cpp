@@ -34,10 +34,15 @@ Color Bsdf::Eval(const Vec3& wo, const Vec3& wi) const {
 }
 
 Color Bsdf::EvalPdf(const Vec3& wo, const Vec3& wi, float* pdf) const {
-  const Vec3 lo = frame_.ToLocal(wo), li = frame_.ToLocal(wi);
+  return EvalPdf(Prepare(wo), wi, pdf);
+}
+
+Color Bsdf::EvalPdf(const Outgoing& wo, const Vec3& wi, float* pdf) const {
+  const Vec3& lo = wo.local;
+  const Vec3 li = frame_.ToLocal(wi);
   *pdf = 0;
   if (lo.z == 0) return {};
-  const bool reflect = Dot(wi, ng_) * Dot(wo, ng_) > 0;
+  const bool reflect = Dot(wi, ng_) * wo.dot_ng > 0;
   if (reflect != SameHemisphere(lo, li)) {
     *pdf = std::visit([&](const auto& l) { return l.Pdf(lo, li); }, lobe_);
     return {};
@@ -52,13 +57,17 @@ float Bsdf::Pdf(const Vec3& wo, const Vec3& wi) const {
 }
 
 std::optional<BsdfSample> Bsdf::Sample(const Vec3& wo, float uc, Vec2 u) const {
-  const Vec3 lo = frame_.ToLocal(wo);
+  return Sample(Prepare(wo), uc, u);
+}
+
+std::optional<BsdfSample> Bsdf::Sample(const Outgoing& wo, float uc, Vec2 u) const {
+  const Vec3& lo = wo.local;
   if (lo.z == 0) return std::nullopt;
   auto s = std::visit([&](const auto& l) { return l.Sample(lo, uc, u); }, lobe_);
   if (!s || s->pdf == 0 || IsBlack(s->f) || s->wi.z == 0) return std::nullopt;
   const Vec3 lw = s->wi;
   s->wi = frame_.ToWorld(lw);
-  const bool reflect = Dot(s->wi, ng_) * Dot(wo, ng_) > 0;
+  const bool reflect = Dot(s->wi, ng_) * wo.dot_ng > 0;
   if (reflect != SameHemisphere(lo, lw)) return std::nullopt;
   return s;
 }

@@ -109,6 +109,17 @@ class Bsdf {
   Color EvalPdf(const Vec3& wo, const Vec3& wi, float* pdf) const;
   // wi of the result is in world space.
   std::optional<BsdfSample> Sample(const Vec3& wo, float uc, Vec2 u) const;
+
+  // wo with what every call at a path vertex computes of it, its shading-frame coordinates and
+  // its side of ng, so that the vertex's light samples and its BSDF sample share them. The
+  // overloads taking it give the same numbers as those taking wo.
+  struct Outgoing {
+    Vec3 local;
+    float dot_ng;
+  };
+  Outgoing Prepare(const Vec3& wo) const { return {frame_.ToLocal(wo), Dot(wo, ng_)}; }
+  Color EvalPdf(const Outgoing& wo, const Vec3& wi, float* pdf) const;
+  std::optional<BsdfSample> Sample(const Outgoing& wo, float uc, Vec2 u) const;
   // True when every lobe is a delta: light sampling cannot help.
   bool IsSpecular() const;
   // Hemispherical reflectance estimate for the albedo AOV (a colour in [0, 1]).

@@ -32,12 +32,13 @@ Vec3 BumpNormal(const Vec3& ns, const Vec3& surface_gradient, const Vec3& ng, co
   return ns;
 }
 
-void ApplyBump(const Material& material, const Vec3& wo, SurfaceHit* hit) {
+void ApplyBump(const Scene& scene, const Material& material, const Vec3& wo, SurfaceHit* hit) {
   if (!material.HasBump() || !hit->has_rest) return;
   const MaterialParams& p = material.params();
   const TextureContext ctx{hit->p, hit->uv, hit->p_rest};
   const Vec3 grad = p.bump_scale * p.bump->RestGradient(ctx, p.bump_step_m);
-  const Vec3 g = SurfaceGradient(grad, hit->rest_edge, hit->edge);
+  const HitEdges e = scene.Edges(*hit);
+  const Vec3 g = SurfaceGradient(grad, e.rest_edge, e.edge);
   hit->ns = BumpNormal(hit->ns, g, hit->ng, wo);
 }
 

@@ -23,7 +23,8 @@ Vec3 SurfaceGradient(const Vec3& grad_rest, const Vec3 rest_edge[2], const Vec3 
 Vec3 BumpNormal(const Vec3& ns, const Vec3& surface_gradient, const Vec3& ng, const Vec3& wo);
 
 // Tilts hit->ns by the material's bump (MaterialParams::bump) when it has one and the hit
-// carries rest attributes (SurfaceHit::has_rest); leaves the hit as it is otherwise.
-void ApplyBump(const Material& material, const Vec3& wo, SurfaceHit* hit);
+// carries rest attributes (SurfaceHit::has_rest), with the triangle's edges from
+// scene.Edges(*hit); leaves the hit as it is otherwise.
+void ApplyBump(const Scene& scene, const Material& material, const Vec3& wo, SurfaceHit* hit);
 
 }  // namespace ph::raytrace

@@ -26,6 +26,8 @@ class Camera {
   // A ray through film position (x, y) in pixels (0,0 the top-left corner of the image) and
   // lens sample `lens` in [0, 1)².
   Ray GenerateRay(Vec2 film_px, Vec2 lens) const;
+  // False for a pinhole, whose rays ignore the lens sample.
+  bool UsesLens() const { return params_.aperture_radius_m > 0; }
   // Distance along the view axis −z_C of a world point (m): the depth AOV.
   float ViewDepth(const Vec3& p_W) const { return -Dot(p_W - params_.eye, back_); }
 

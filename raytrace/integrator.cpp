@@ -93,7 +93,7 @@ Color TracePath(const Scene& scene, Ray ray, Sampler& sampler, const PathOptions
     // The BSDF at the hit.
     // Bump mapping tilts the shading normal (lobes, walk entry, normal AOV) of materials that
     // have one; others are left bit for bit.
-    ApplyBump(material, -ray.d, &*hit);
+    ApplyBump(scene, material, -ray.d, &*hit);
     const TextureContext ctx{hit->p, hit->uv, hit->p_rest};
     Lobe lobe = material.MakeLobe(ctx);
     Vec3 wo = -ray.d;
@@ -107,8 +107,9 @@ Color TracePath(const Scene& scene, Ray ray, Sampler& sampler, const PathOptions
     // the BSDF. All lights share the vertex's BSDF and cost a shadow ray each, cheaper than
     // the closest hit a path segment takes.
     // `visibility_weight` is what reaching the light adds to first->visibility (0: nothing).
-    auto sample_light = [&](const Bsdf& b, const SurfaceHit& at, const Vec3& wo_at, int li,
-                            float visibility_weight) {
+    // Inlined: as a call it spent ~30 instructions a light sample saving and restoring registers.
+    auto sample_light = [&](const Bsdf& b, const SurfaceHit& at, const Bsdf::Outgoing& wo_at,
+                            int li, float visibility_weight) __attribute__((always_inline)) {
       const Light& light = *lights[li];
       const auto ls = light.Sample(at.p, sampler.Get2D());
       if (!ls || IsBlack(ls->L) || !(ls->pdf > 0)) return;
@@ -125,7 +126,7 @@ Color TracePath(const Scene& scene, Ray ray, Sampler& sampler, const PathOptions
       const float w = ls->delta ? 1 : PowerHeuristic(light_pdf, bsdf_pdf);
       radiance += beta * f * ls->L * (w / light_pdf);
     };
-    auto add_direct = [&](const Bsdf& b, const SurfaceHit& at, const Vec3& wo_at) {
+    auto add_direct = [&](const Bsdf& b, const SurfaceHit& at, const Bsdf::Outgoing& wo_at) {
       // The first hit's light samples feed the visibility AOV: the fraction of the lights
       // reached, the same in the mean as one uniformly chosen light reached or not.
       const bool record = std::exchange(record_visibility, false) && segments == 1;
@@ -144,7 +145,8 @@ Color TracePath(const Scene& scene, Ray ray, Sampler& sampler, const PathOptions
     // elsewhere, to go on from a Lambertian exit (albedo 1) with a light sample of its own.
     bool direct_done = false;
     if (material.HasSubsurface() && Dot(ray.d, hit->ng) < 0) {
-      add_direct(Bsdf(lobe, Frame::FromZ(hit->ns), hit->ng), *hit, wo);
+      const Bsdf surface(lobe, Frame::FromZ(hit->ns), hit->ng);
+      add_direct(surface, *hit, surface.Prepare(wo));
       const float fresnel = FrDielectric(AbsDot(wo, hit->ns), material.params().ior);
       // Any split is unbiased; the surface's share carries its indirect reflection only.
       const float p_surface = 0.1f + 0.9f * fresnel;
@@ -156,17 +158,19 @@ Color TracePath(const Scene& scene, Ray ray, Sampler& sampler, const PathOptions
         if (!exit) break;
         beta *= exit->weight * ((1 - fresnel) / (1 - p_surface));
         hit = exit->hit;
-        ApplyBump(scene.material(hit->material), hit->ng, &*hit);
+        ApplyBump(scene, scene.material(hit->material), hit->ng, &*hit);
         lobe = DiffuseLobe{Color(1)};
         wo = hit->ns;
       }
     }
     const Bsdf bsdf(lobe, Frame::FromZ(hit->ns), hit->ng);
-    if (!direct_done) add_direct(bsdf, *hit, wo);
+    // wo in the shading frame once for the light samples and the BSDF sample.
+    const Bsdf::Outgoing out = bsdf.Prepare(wo);
+    if (!direct_done) add_direct(bsdf, *hit, out);
 
     // Continue the path by sampling the BSDF.
     const float uc = sampler.Get1D();
-    const auto bs = bsdf.Sample(wo, uc, sampler.Get2D());
+    const auto bs = bsdf.Sample(out, uc, sampler.Get2D());
     if (!bs) break;
     beta *= bs->f * (AbsDot(bs->wi, hit->ns) / bs->pdf);
     specular = bs->IsSpecular();

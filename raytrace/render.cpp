@@ -51,7 +51,14 @@ void SamplePixel(const Scene& scene, const Camera& camera, const Filter& filter,
     Sampler& sampler = samplers[i & 1];
     sampler.StartPixelSample(cx, cy, static_cast<uint32_t>(i) >> 1);
     const Vec2 offset = filter.Sample(sampler.Get2D());
-    const Vec2 lens = sampler.Get2D();
+    // A pinhole's lens dimensions are skipped, not drawn (~90 instructions a sample): the
+    // numbers the path draws after them stay the same.
+    Vec2 lens;
+    if (camera.UsesLens()) {
+      lens = sampler.Get2D();
+    } else {
+      sampler.Skip2D();
+    }
     Ray ray = camera.GenerateRay({cx + 0.5f + offset.x, cy + 0.5f + offset.y}, lens);
     // Without motion blur the frame's time is the middle of a centred shutter, else its start.
     ray.time = o.shutter.enabled ? sampler.Get1D() : (o.shutter.centred ? 0.5f : 0.0f);

@@ -95,13 +95,18 @@ class Sampler {
 
   // Starts sample `index` of pixel (px, py); the dimension counter goes back to 0.
   void StartPixelSample(int px, int py, uint32_t index) {
-    const uint32_t pixel_seed =
-        HashCombine(HashCombine(seed_, static_cast<uint32_t>(px)), static_cast<uint32_t>(py));
-    // The cached seeds are functions of pixel_seed_ only: keep them while it stays the same.
-    if (!has_pixel_ || pixel_seed != pixel_seed_) {
-      pixel_seed_ = pixel_seed;
+    // The pixel's seed is hashed only when the pixel changes (a pixel's samples come in a row).
+    if (!has_pixel_ || px != px_ || py != py_) {
+      const uint32_t pixel_seed =
+          HashCombine(HashCombine(seed_, static_cast<uint32_t>(px)), static_cast<uint32_t>(py));
+      // The cached seeds are functions of pixel_seed_ only: keep them while it stays the same.
+      if (!has_pixel_ || pixel_seed != pixel_seed_) {
+        pixel_seed_ = pixel_seed;
+        cached_1d_ = cached_2d_ = 0;
+      }
       has_pixel_ = true;
-      cached_1d_ = cached_2d_ = 0;
+      px_ = px;
+      py_ = py;
     }
     index_ = index;
     // Dimension 0 of Sobol is the index with its bits reversed; the shuffle of every dimension
@@ -155,6 +160,10 @@ class Sampler {
     return {ToUnit(static_cast<uint32_t>(both >> 32)), ToUnit(static_cast<uint32_t>(both))};
   }
 
+  // Passes over the next two dimensions as Get2D would, without computing the point: the
+  // draws after it are the same as if it had been taken.
+  void Skip2D() { dimension_ += 2; }
+
   uint32_t dimension() const { return dimension_; }
   // The camera (filter, lens) and the first two bounces get stratified dimensions.
   static constexpr uint32_t kStratifiedDimensions = 20;
@@ -174,6 +183,7 @@ class Sampler {
   uint32_t seed_;
   uint32_t pixel_seed_ = 0;
   bool has_pixel_ = false;
+  int px_ = 0, py_ = 0;  // the pixel pixel_seed_ was hashed from
   uint32_t index_ = 0;
   uint32_t reversed_index_ = 0;
   // HashCombine(pixel_seed_, index_), the seed of the hashed dimensions, once per sample.

@@ -23,6 +23,18 @@ StepLerp StepAt(float time, size_t n) {
   return {k, s - static_cast<float>(k)};
 }
 
+// A motion-blurred instance's X_WM at `time`, its steps interpolated element by element.
+Transform TransformAt(const std::vector<Transform>& steps, float time) {
+  const StepLerp s = StepAt(time, steps.size());
+  Transform X_WM;
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 4; ++c) {
+      X_WM.m[r][c] = (1 - s.f) * steps[s.k].m[r][c] + s.f * steps[s.k + 1].m[r][c];
+    }
+  }
+  return X_WM;
+}
+
 }  // namespace
 
 Scene::Scene(const DeviceOptions& device)
@@ -257,29 +269,22 @@ std::optional<SurfaceHit> Scene::Intersect(const Ray& ray) const {
   const InstanceEntry* inst = m.instance >= 0 ? &instances_[m.instance] : nullptr;
   const float b1 = raw.u, b2 = raw.v, b0 = 1 - b1 - b2;
 
-  SurfaceHit h;
-  h.t = raw.t;
-  h.object = static_cast<int>(through_instance ? raw.instance : raw.geometry);
-  h.material = m.material;
-  h.light = m.light;
-  h.time = ray.time;
+  // The hit is assembled from locals in one aggregate at the end: a SurfaceHit declared first
+  // and filled in is zeroed first (a `rep stos` of ~100 bytes, and one more for the optional).
   // Position from barycentrics in the mesh frame: more precise than o + t d.
   Vec3 p, ng, ns;
+  Vec2 uv;
   if (m.triangles) {
     // The same arithmetic as below on the same numbers, read from the triangle's record.
     const HitTriangle& tri = m.triangles[raw.primitive];
     p = b0 * tri.p[0] + b1 * tri.p[1] + b2 * tri.p[2];
     ng = Cross(tri.p[1] - tri.p[0], tri.p[2] - tri.p[0]);
     ns = m.normals ? b0 * tri.n[0] + b1 * tri.n[1] + b2 * tri.n[2] : ng;
-    if (m.rest) {
-      h.edge[0] = tri.p[1] - tri.p[0];
-      h.edge[1] = tri.p[2] - tri.p[0];
-    }
     if (m.uvs) {
-      h.uv = {b0 * tri.uv[0].x + b1 * tri.uv[1].x + b2 * tri.uv[2].x,
-              b0 * tri.uv[0].y + b1 * tri.uv[1].y + b2 * tri.uv[2].y};
+      uv = {b0 * tri.uv[0].x + b1 * tri.uv[1].x + b2 * tri.uv[2].x,
+            b0 * tri.uv[0].y + b1 * tri.uv[1].y + b2 * tri.uv[2].y};
     } else {
-      h.uv = {b1, b2};
+      uv = {b1, b2};
     }
   } else {
     const uint32_t* tri = m.indices + 3 * static_cast<size_t>(raw.primitive);
@@ -287,10 +292,6 @@ std::optional<SurfaceHit> Scene::Intersect(const Ray& ray) const {
     if (!m.motion) {
       p = b0 * m.positions[i0] + b1 * m.positions[i1] + b2 * m.positions[i2];
       ng = Cross(m.positions[i1] - m.positions[i0], m.positions[i2] - m.positions[i0]);
-      if (m.rest) {
-        h.edge[0] = m.positions[i1] - m.positions[i0];
-        h.edge[1] = m.positions[i2] - m.positions[i0];
-      }
       ns = ng;
       if (m.normals) ns = b0 * m.normals[i0] + b1 * m.normals[i1] + b2 * m.normals[i2];
     } else {
@@ -303,10 +304,6 @@ std::optional<SurfaceHit> Scene::Intersect(const Ray& ray) const {
                  v2 = at(m.motion->steps, i2);
       p = b0 * v0 + b1 * v1 + b2 * v2;
       ng = Cross(v1 - v0, v2 - v0);
-      if (m.rest) {
-        h.edge[0] = v1 - v0;
-        h.edge[1] = v2 - v0;
-      }
       ns = ng;
       if (!m.motion->normal_steps.empty()) {
         const auto& n = m.motion->normal_steps;
@@ -316,54 +313,84 @@ std::optional<SurfaceHit> Scene::Intersect(const Ray& ray) const {
       }
     }
     if (m.uvs) {
-      h.uv = {b0 * m.uvs[i0].x + b1 * m.uvs[i1].x + b2 * m.uvs[i2].x,
-              b0 * m.uvs[i0].y + b1 * m.uvs[i1].y + b2 * m.uvs[i2].y};
+      uv = {b0 * m.uvs[i0].x + b1 * m.uvs[i1].x + b2 * m.uvs[i2].x,
+            b0 * m.uvs[i0].y + b1 * m.uvs[i1].y + b2 * m.uvs[i2].y};
     } else {
-      h.uv = {b1, b2};
+      uv = {b1, b2};
     }
   }
   if (inst && !inst->X_WM_steps.empty()) {
-    const StepLerp s = StepAt(ray.time, inst->X_WM_steps.size());
-    Transform X_WM;
-    for (int r = 0; r < 3; ++r) {
-      for (int c = 0; c < 4; ++c) {
-        X_WM.m[r][c] =
-            (1 - s.f) * inst->X_WM_steps[s.k].m[r][c] + s.f * inst->X_WM_steps[s.k + 1].m[r][c];
-      }
-    }
+    const Transform X_WM = TransformAt(inst->X_WM_steps, ray.time);
     const Transform X_MW = X_WM.Inverse();
     p = X_WM.Point(p);
     ng = X_MW.TransposedVector(ng);
     ns = X_MW.TransposedVector(ns);
-    if (m.rest) {
-      h.edge[0] = X_WM.Vector(h.edge[0]);
-      h.edge[1] = X_WM.Vector(h.edge[1]);
-    }
   } else if (inst) {
     p = inst->X_WM.Point(p);
     ng = inst->X_MW.TransposedVector(ng);
     ns = inst->X_MW.TransposedVector(ns);
-    if (m.rest) {
-      h.edge[0] = inst->X_WM.Vector(h.edge[0]);
-      h.edge[1] = inst->X_WM.Vector(h.edge[1]);
-    }
   }
+  Vec3 p_rest;
   if (m.rest) {
-    // Rest attributes for bump mapping (raytrace/bump.h), read only for meshes that have them.
+    // The rest position for textures and bump mapping, read only for meshes that have one.
     const uint32_t* tri = m.indices + 3 * static_cast<size_t>(raw.primitive);
     const Vec3 &r0 = m.rest[tri[0]], &r1 = m.rest[tri[1]], &r2 = m.rest[tri[2]];
-    h.has_rest = true;
-    h.p_rest = b0 * r0 + b1 * r1 + b2 * r2;
-    h.rest_edge[0] = r1 - r0;
-    h.rest_edge[1] = r2 - r0;
+    p_rest = b0 * r0 + b1 * r1 + b2 * r2;
   }
-  h.p = p;
   // Embree does not report degenerate triangles, but guard the normal all the same.
-  h.ng = LengthSquared(ng) > 0 ? Normalize(ng) : Vec3(0, 1, 0);
-  h.ns = LengthSquared(ns) > 0 ? Normalize(ns) : h.ng;
+  Vec3 ng_unit = LengthSquared(ng) > 0 ? Normalize(ng) : Vec3(0, 1, 0);
+  const Vec3 ns_unit = LengthSquared(ns) > 0 ? Normalize(ns) : ng_unit;
   // The vertex normals say where the outside is; the geometric normal follows them.
-  if (Dot(h.ng, h.ns) < 0) h.ng = -h.ng;
-  return h;
+  if (Dot(ng_unit, ns_unit) < 0) ng_unit = -ng_unit;
+  return SurfaceHit{p,
+                    ng_unit,
+                    ns_unit,
+                    uv,
+                    raw.t,
+                    m.material,
+                    static_cast<int>(through_instance ? raw.instance : raw.geometry),
+                    m.light,
+                    ray.time,
+                    raw.primitive,
+                    b1,
+                    b2,
+                    m.rest != nullptr,
+                    p_rest};
+}
+
+HitEdges Scene::Edges(const SurfaceHit& h) const {
+  PH_CHECK(committed_ && h.has_rest);
+  const HitTarget& m = hit_targets_[h.object];
+  PH_CHECK(m.rest != nullptr);
+  const InstanceEntry* inst = m.instance >= 0 ? &instances_[m.instance] : nullptr;
+  const uint32_t* tri = m.indices + 3 * static_cast<size_t>(h.primitive);
+  const uint32_t i0 = tri[0], i1 = tri[1], i2 = tri[2];
+  HitEdges e;
+  // The triangle as Intersect saw it: the same positions (a static mesh's records hold copies
+  // of m.positions), at the ray's time for motion blur.
+  if (!m.motion) {
+    e.edge[0] = m.positions[i1] - m.positions[i0];
+    e.edge[1] = m.positions[i2] - m.positions[i0];
+  } else {
+    const StepLerp s = StepAt(h.time, m.motion->steps.size());
+    auto at = [&](uint32_t i) {
+      return (1 - s.f) * m.motion->steps[s.k][i] + s.f * m.motion->steps[s.k + 1][i];
+    };
+    const Vec3 v0 = at(i0);
+    e.edge[0] = at(i1) - v0;
+    e.edge[1] = at(i2) - v0;
+  }
+  if (inst && !inst->X_WM_steps.empty()) {
+    const Transform X_WM = TransformAt(inst->X_WM_steps, h.time);
+    e.edge[0] = X_WM.Vector(e.edge[0]);
+    e.edge[1] = X_WM.Vector(e.edge[1]);
+  } else if (inst) {
+    e.edge[0] = inst->X_WM.Vector(e.edge[0]);
+    e.edge[1] = inst->X_WM.Vector(e.edge[1]);
+  }
+  e.rest_edge[0] = m.rest[i1] - m.rest[i0];
+  e.rest_edge[1] = m.rest[i2] - m.rest[i0];
+  return e;
 }
 
 bool Scene::Occluded(const Ray& ray) const {

@@ -53,11 +53,20 @@ struct SurfaceHit {
   int object = 0;
   int light = -1;
   float time = 0;  // the ray's time, for the rays that continue from here
-  // When the mesh has rest positions: the hit's rest position (m, rest frame) and the
-  // triangle's edges v1 − v0 and v2 − v0 in the rest frame (m) and in W (m) at the ray's time,
-  // the rest-to-world tangent map bump mapping takes (raytrace/bump.h). has_rest false otherwise.
+  // The triangle hit (primitive within top-level geometry `object`, or within the instanced
+  // prototype) and the barycentrics of v1 and v2 at p: what Scene::HitEdges recomputes the
+  // triangle's edges from, so that hits which never need them (no bump) do not carry them.
+  uint32_t primitive = 0;
+  float b1 = 0, b2 = 0;
+  // When the mesh has rest positions: the hit's rest position (m, rest frame); has_rest false
+  // (and p_rest zero) otherwise.
   bool has_rest = false;
   Vec3 p_rest;
+};
+
+// A hit triangle's edges v1 − v0 and v2 − v0 in the mesh's rest frame (m) and in W (m) at the
+// ray's time: the rest-to-world tangent map bump mapping takes (raytrace/bump.h).
+struct HitEdges {
   Vec3 rest_edge[2];
   Vec3 edge[2];
 };
@@ -106,6 +115,9 @@ class Scene {
   void Commit();
 
   std::optional<SurfaceHit> Intersect(const Ray& ray) const;
+  // The edges of the triangle `hit` (from Intersect, with has_rest) lies on. Only bump mapping
+  // needs them, so Intersect leaves them out and this recomputes them from the same numbers.
+  HitEdges Edges(const SurfaceHit& hit) const;
   bool Occluded(const Ray& ray) const;
 
   const Material& material(int id) const { return materials_[id]; }

@@ -133,7 +133,7 @@ TEST(Bump, ARampTiltsTheNormalAgainstIt) {
   auto hit = scene.Intersect(ray);
   ASSERT_TRUE(hit && hit->has_rest);
   ExpectNear(hit->p_rest, hit->p, 1e-6f);
-  ApplyBump(scene.material(hit->material), -ray.d, &*hit);
+  ApplyBump(scene, scene.material(hit->material), -ray.d, &*hit);
   // Within the central difference's rounding (k x in floats over a 4e-5 m step).
   ExpectNear(hit->ns, Vec3(-k, 1, 0) / std::sqrt(1 + k * k), 1e-4f);
   // Rest positions at half the world's size: the same height climbs half as fast in W.
@@ -142,8 +142,43 @@ TEST(Bump, ARampTiltsTheNormalAgainstIt) {
   const Scene& half = *half_owned;
   auto h2 = half.Intersect(ray);
   ASSERT_TRUE(h2);
-  ApplyBump(half.material(h2->material), -ray.d, &*h2);
+  ApplyBump(half, half.material(h2->material), -ray.d, &*h2);
   ExpectNear(h2->ns, Vec3(-k / 2, 1, 0) / std::sqrt(1 + k * k / 4), 1e-4f);
+}
+
+// Scene::Edges recomputes the hit triangle's edges: in the rest frame and in W, through an
+// instance's transform too.
+TEST(Bump, EdgesAreTheHitTrianglesInTheRestFrameAndInTheWorld) {
+  const auto owned = FloorScene(std::make_shared<Ripples>(), true, 2);
+  const Ray ray{{0.1f, 2, 0.05f}, {0, -1, 0}};
+  const auto hit = owned->Intersect(ray);
+  ASSERT_TRUE(hit && hit->has_rest);
+  const HitEdges e = owned->Edges(*hit);
+  for (int k = 0; k < 2; ++k) {
+    EXPECT_GT(LengthSquared(e.edge[k]), 0.01f);
+    EXPECT_EQ(e.edge[k].y, 0);  // in the floor's plane
+    // Doubling is exact in floats.
+    EXPECT_EQ(e.rest_edge[k].x, 2 * e.edge[k].x);
+    EXPECT_EQ(e.rest_edge[k].z, 2 * e.edge[k].z);
+  }
+  // The same floor as a prototype, drawn three times its size: world edges triple, rest
+  // edges stay.
+  Scene scene;
+  MaterialParams p;
+  p.name = "bumped";
+  p.bump = std::make_shared<Ripples>();
+  TriangleMesh floor = testing::MakeFloor(1, 0, scene.AddMaterial(Material(p)));
+  floor.rest_positions = floor.positions;
+  scene.AddInstance(scene.AddPrototype(floor), Transform::Scale({3, 3, 3}));
+  scene.Commit();
+  const auto seen = scene.Intersect({{0.3f, 2, 0.15f}, {0, -1, 0}});
+  ASSERT_TRUE(seen && seen->has_rest);
+  const HitEdges f = scene.Edges(*seen);
+  for (int k = 0; k < 2; ++k) {
+    EXPECT_GT(LengthSquared(f.rest_edge[k]), 0.01f);
+    EXPECT_NEAR(f.edge[k].x, 3 * f.rest_edge[k].x, 1e-6f);
+    EXPECT_NEAR(f.edge[k].z, 3 * f.rest_edge[k].z, 1e-6f);
+  }
 }
 
 TEST(Bump, AFlatHeightOrNoRestPositionsLeaveTheNormalExactly) {
@@ -156,7 +191,7 @@ TEST(Bump, AFlatHeightOrNoRestPositionsLeaveTheNormalExactly) {
       auto hit = s->Intersect(Ray{ray.o, Normalize(ray.d)});
       ASSERT_TRUE(hit);
       const Vec3 before = hit->ns;
-      ApplyBump(s->material(hit->material), wo, &*hit);
+      ApplyBump(*s, s->material(hit->material), wo, &*hit);
       if (s == ramp.get() && rest) {
         EXPECT_LT(hit->ns.x, -0.1f);
       } else {
