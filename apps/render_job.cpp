@@ -262,6 +262,12 @@ FrameFinish RenderFrameThenFinish(const FrameTask& task, const raytrace::Scene& 
   auto film = std::make_shared<raytrace::Film>(raytrace::Render(scene, camera, options, &stats));
   meta.non_finite = stats.non_finite;
   return [task, film, &camera, denoise, &display, meta] {
+    // PH_FILM_BUFFERS set: the denoiser's whole input beside the frame, as FRAME.film.exr
+    // (raytrace::WriteFilmBuffers), for re-running the denoiser without the render.
+    if (std::getenv("PH_FILM_BUFFERS")) {
+      const fs::path p(task.exr_path);
+      raytrace::WriteFilmBuffers((p.parent_path() / p.stem()).string() + ".film.exr", *film);
+    }
     if (denoise) film->denoised = raytrace::Denoise(*film, *denoise);
     WriteFrameFiles(task, *film, camera, display, meta);
   };

@@ -40,9 +40,14 @@ struct DenoiseOptions {
   int regression_radius = 5;          // r: windows of (2r + 1)² pixels
   int regression_stride = 2;          // a window every this many pixels (1 .. r)
   float regression_bandwidth = 2;     // guide differences, in its standard deviations
-  float regression_tolerance = 0.2f;  // guide differences relative to its luminance
+  float regression_tolerance = 0.4f;  // guide differences relative to its luminance
   float regression_ridge = 1e-4f;     // λ, per unit of the summed weights
-  int blend_radius = 4;               // s: the blend is fitted in windows of (2s + 1)² pixels
+  int blend_radius = 16;              // s: the blend is fitted in windows of (2s + 1)² pixels
+  // tolerance and blend_radius were 0.2 and 4, chosen on the denoise benchmark's scene; on the
+  // 192×160 crop of the 1080p Für Elise frame 400 (out/denoise/hd9), 64 spp, the old values
+  // each cost +5% and +11% corrected relMSE (+8% and +15% at 32 spp; a blend radius of 8 +3%,
+  // 24 +1%): the blend's weights are fitted against a half of 32 spp, whose noise over 9×9
+  // pixels made them noisy. The benchmark's own scene was not measured again.
   // The regression's visibility feature (Film::visibility, NFOR's fourth feature), smoothed
   // first along the surfaces over (2 visibility_radius + 1)² pixels, stopping at steps of
   // more than visibility_range standard deviations of its binomial noise (SmoothOnSurfaces in
@@ -50,10 +55,13 @@ struct DenoiseOptions {
   // noise is the beauty's and the fit reproduces it (relMSE +28% on the denoise benchmark's
   // adaptive 0.10 film); smoothed over 5×5 it gives −3% (a 1024-spp feature −8%). A range of
   // a few deviations keeps that noise (+15% at 2): the steps it stops are those of features
-  // nearly free of noise, such as synthetic or high-spp films.
+  // nearly free of noise, such as synthetic or high-spp films. On the Für Elise crop above,
+  // though, a range of 1 gave −4.5% at 64 spp, −4% at 32 and −2% on its adaptive film (target
+  // 0.27) against 16 (2: −2%, −2%, −1%): it keeps the feature's steps at the gaps between the
+  // keys and the hand's shadow edges. 1 here; the benchmark's films were not measured again.
   bool visibility_feature = true;
   int visibility_radius = 2;
-  float visibility_range = 16;
+  float visibility_range = 1;
   int threads = 0;  // 0: all cores; the result does not depend on it
 };
 

@@ -4,6 +4,7 @@
 #include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
 
+#include <algorithm>
 #include <cmath>
 #include <string_view>
 #include <vector>
@@ -128,6 +129,107 @@ void WriteExr(const std::string& path, const Film& film, const ExrMetadata& meta
     }
   }
   WriteThenRename(path, spec, OIIO::TypeDesc::FLOAT, data.data());
+}
+
+namespace {
+
+// The buffers of WriteFilmBuffers: a name prefix per buffer and its channels.
+struct FilmBuffer {
+  const char* name;
+  std::vector<Color> Film::*color = nullptr;
+  std::vector<float> Film::*scalar = nullptr;
+  const char* channels = "RGB";
+};
+
+const FilmBuffer kFilmBuffers[] = {
+    {"", &Film::beauty},
+    {"even.", &Film::beauty_even},
+    {"odd.", &Film::beauty_odd},
+    {"variance.", &Film::variance},
+    {"albedo.", &Film::albedo},
+    {"N.", &Film::normal, nullptr, "XYZ"},
+    {"depth.", nullptr, &Film::depth, "Z"},
+    {"id.object", nullptr, &Film::object_id, ""},
+    {"id.material", nullptr, &Film::material_id, ""},
+    {"spp.", nullptr, &Film::sample_count, "Y"},
+    {"coverage.", nullptr, &Film::coverage, "Y"},
+    {"visibility.", nullptr, &Film::visibility, "Y"},
+};
+
+// The channel names of a buffer: prefix + each channel letter, or the prefix alone.
+std::vector<std::string> ChannelNames(const FilmBuffer& b) {
+  std::vector<std::string> names;
+  if (!*b.channels) return {b.name};
+  for (const char* c = b.channels; *c; ++c)
+    names.push_back(std::string(b.name) + *c);
+  return names;
+}
+
+}  // namespace
+
+void WriteFilmBuffers(const std::string& path, const Film& film) {
+  const size_t n = static_cast<size_t>(film.width) * film.height;
+  std::vector<std::string> names;
+  std::vector<std::pair<const FilmBuffer*, int>> src;  // each channel's buffer and component
+  for (const FilmBuffer& b : kFilmBuffers) {
+    const auto ch = ChannelNames(b);
+    if ((b.color && (film.*b.color).size() == n) || (b.scalar && (film.*b.scalar).size() == n)) {
+      for (size_t c = 0; c < ch.size(); ++c) {
+        names.push_back(ch[c]);
+        src.emplace_back(&b, static_cast<int>(c));
+      }
+    }
+  }
+  const int nc = static_cast<int>(names.size());
+  OIIO::ImageSpec spec(film.width, film.height, nc, OIIO::TypeDesc::FLOAT);
+  spec.channelnames = names;
+  spec.attribute("compression", "zip");
+  std::vector<float> data(n * nc);
+  for (int c = 0; c < nc; ++c) {
+    const auto [b, k] = src[c];
+    for (size_t i = 0; i < n; ++i)
+      data[i * nc + c] = b->color ? (film.*b->color)[i][k] : (film.*b->scalar)[i];
+  }
+  WriteThenRename(path, spec, OIIO::TypeDesc::FLOAT, data.data());
+}
+
+Film ReadFilmBuffers(const std::string& path) {
+  auto in = OIIO::ImageInput::open(path);
+  if (!in) throw Error(SourceLocation{path}, "cannot read the film: " + OIIO::geterror());
+  const OIIO::ImageSpec spec = in->spec();
+  const int nc = spec.nchannels;
+  std::vector<float> px(static_cast<size_t>(spec.width) * spec.height * nc);
+  if (!in->read_image(0, 0, 0, nc, OIIO::TypeDesc::FLOAT, px.data()))
+    throw Error(SourceLocation{path}, "cannot read the film: " + in->geterror());
+  Film film(spec.width, spec.height);
+  const size_t n = film.beauty.size();
+  for (const FilmBuffer& b : kFilmBuffers) {
+    const auto ch = ChannelNames(b);
+    std::vector<int> idx;
+    for (const auto& name : ch)
+      idx.push_back(spec.channelindex(name));
+    const bool present = std::all_of(idx.begin(), idx.end(), [](int i) { return i >= 0; });
+    if (!present) {
+      if (b.color == &Film::beauty || b.color == &Film::albedo || b.color == &Film::normal ||
+          b.scalar == &Film::depth)
+        throw Error(SourceLocation{path}, "not a film: no channel " + ch[0]);
+      if (b.color) (film.*b.color).clear();
+      if (b.scalar) (film.*b.scalar).clear();
+      continue;
+    }
+    if (b.color) {
+      auto& v = film.*b.color;
+      v.resize(n);
+      for (size_t i = 0; i < n; ++i)
+        v[i] = Color(px[i * nc + idx[0]], px[i * nc + idx[1]], px[i * nc + idx[2]]);
+    } else {
+      auto& v = film.*b.scalar;
+      v.resize(n);
+      for (size_t i = 0; i < n; ++i)
+        v[i] = px[i * nc + idx[0]];
+    }
+  }
+  return film;
 }
 
 void WriteRgbExr(const std::string& path, int width, int height, const std::vector<Color>& rgb) {

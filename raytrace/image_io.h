@@ -37,6 +37,18 @@ struct ExrMetadata {
 // the path tracer's raw beauty. Throws ph::Error on failure.
 void WriteExr(const std::string& path, const Film& film, const ExrMetadata& meta);
 
+// Writes every buffer of `film` as float channels of one EXR (beauty R, G, B; even.R/G/B and
+// odd.R/G/B, the half buffers; variance.R/G/B, albedo.R/G/B, N.X/Y/Z, depth.Z, id.object,
+// id.material, spp.Y, coverage.Y, visibility.Y; buffers the film lacks are left out): the
+// denoiser's whole input, so that it can be run again on a rendered frame without the render
+// (tests/raytrace/denoise_benchmark.cpp's --denoise-film). Throws ph::Error on failure.
+void WriteFilmBuffers(const std::string& path, const Film& film);
+
+// Reads a film written by WriteFilmBuffers; buffers absent from the file stay empty (the
+// beauty, albedo, normal and depth are required). Throws ph::Error when the file cannot be read
+// or lacks them.
+Film ReadFilmBuffers(const std::string& path);
+
 // Writes linear RGB (rows from the top) as a small half-float EXR: golden images.
 void WriteRgbExr(const std::string& path, int width, int height, const std::vector<Color>& rgb);
 

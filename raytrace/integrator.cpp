@@ -3,8 +3,10 @@
 
 #include <limits>
 #include <utility>
+#include <variant>
 
 #include "raytrace/bump.h"
+#include "raytrace/microfacet.h"
 #include "raytrace/subsurface.h"
 
 namespace ph::raytrace {
@@ -98,9 +100,18 @@ Color TracePath(const Scene& scene, Ray ray, Sampler& sampler, const PathOptions
     Lobe lobe = material.MakeLobe(ctx);
     Vec3 wo = -ray.d;
     if (first && segments == 1) {
-      const Color albedo = material.HasSubsurface()
-                               ? material.SubsurfaceAlbedo(ctx)
-                               : Bsdf(lobe, Frame::FromZ(hit->ns), hit->ng).Albedo();
+      Color albedo = material.HasSubsurface() ? material.SubsurfaceAlbedo(ctx)
+                                              : Bsdf(lobe, Frame::FromZ(hit->ns), hit->ng).Albedo();
+      if (const auto* coat = std::get_if<CoatedLobe>(&lobe)) {
+        // A layered surface's albedo is the sum of its layers' (as OpenImageDenoise asks of
+        // its albedo AOV): the coat's Fresnel reflectance at the view angle and the base
+        // seen through it, not the base alone. The denoiser divides it out, and the black
+        // keys (base 0.02) are mostly their coat's reflection: on the Für Elise crop
+        // (out/denoise/hd9) the denoised 64-spp frame's corrected relMSE −7% (black keys
+        // −20%). The skin's surface reflection added the same way measured +4% (skin +12%).
+        const float f = FrDielectric(AbsDot(wo, hit->ns), coat->eta);
+        albedo = coat->base * (1 - f) + Color(f);
+      }
       *first = FirstHit{true, hit->p, hit->ns, albedo, hit->object, hit->material};
     }
     // Next-event estimation: every light (or one, chosen uniformly), MIS-weighted against

@@ -24,6 +24,8 @@ struct FirstHit {
   bool hit = false;
   Vec3 p;       // W, m
   Vec3 normal;  // unit shading normal, W
+  // The BSDF's albedo (Bsdf::Albedo, the skin's subsurface albedo); for a clear coat, its
+  // Fresnel reflectance at the view angle plus the base seen through it.
   Color albedo;
   int object = -1;
   int material = -1;

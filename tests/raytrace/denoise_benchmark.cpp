@@ -6,16 +6,30 @@
 //        a denoised frame's raw.R, G, B)
 //        raytrace_denoise_benchmark --compare-corrected REF1.exr REF2.exr IMAGE.exr... (the same
 //        against two independent references, the error also corrected for their noise)
+//        raytrace_denoise_benchmark --denoise-film FILM.exr OUT.exr (a film written by
+//        `pianohands render` with PH_FILM_BUFFERS=1, raytrace::WriteFilmBuffers, denoised again
+//        with Tuned()'s options on one thread, as OUT.exr, and the denoiser's CPU time: the
+//        denoiser measured without the render)
 //        raytrace_denoise_benchmark --denoise-exr FRAME.exr SPP OUT (a frame's raw beauty and
 //        AOVs denoised by the à-trous passes with the default options and no spatial variance
 //        and with FewSampleDenoiseOptions, as OUT_before/after.png, and the CPU time of each)
 // Diagnostics (environment): PH_BY_MATERIAL=1 splits each relMSE by material and gives the
-// share of the pixels beside a change of material ("edge"); PH_STAGES=1 measures the
-// denoiser's stages alone and the half buffers' statistics, PH_HI_ALBEDO=1 with it the
-// denoiser on 1024-spp AOVs (the most that prefiltering the features could give);
-// PH_HALVES=independent renders the raw runs as two independently seeded films of half the
-// samples, whose means are the half buffers; PH_ADAPTIVE="min_spp target max_spp" replaces
-// the adaptive runs' allocation; PH_DN and PH_REG (see Tuned) the denoiser's options;
+// share of the pixels beside a change of material ("edge"; with --compare-corrected, corrected
+// for the references' noise, the materials read from PH_MATERIALS=FRAME.exr's id.material);
+// PH_ERROR_MAP=DIR writes, with --compare-corrected, each image's per-pixel relative squared
+// error (x − R)² / (R² + 0.01) (mean of the channels, 3×3 box mean) as DIR/STEM_err.png on a
+// log scale from 1e-5 (black) to 1e-1 (white), and the references' own noise as ref_noise.png,
+// and with PH_DIFF_MAP=1 each image's error less the first image's as DIR/STEM_diff.png (the
+// references' noise cancels; red: worse, green: better); with PH_MATERIALS the split also
+// gives the "geometric" edges (a neighbour's normal turns > 25° or depth differs > 1%);
+// PH_STAGES=1 measures the denoiser's stages alone and the half buffers' statistics,
+// PH_HI_ALBEDO=1 with it the denoiser on 1024-spp AOVs (the most that prefiltering the features
+// could give); PH_HALVES=independent renders the raw runs as two independently seeded films of half
+// the samples, whose means are the half buffers; PH_ADAPTIVE="min_spp target max_spp" replaces the
+// adaptive runs' allocation; PH_DN, PH_REG and PH_VIS (see Tuned) the denoiser's options; with
+// --denoise-film, PH_STAGES=1 also writes the stages alone and PH_AOVS_FROM=FRAME.exr takes the
+// albedo, normal, depth and visibility from another frame (e.g. a 1024-spp render);
+// --dump-row IMAGE.exr Y X0 X1 prints every channel of a row's pixels;
 // PH_DN_ADAPTIVE adds runs whose adaptive sampling follows the denoiser's own error
 // (DenoisedRelativeErrors; see its use below).
 #include <algorithm>
@@ -182,6 +196,12 @@ DenoiseOptions Tuned() {
     std::sscanf(e, "%d %d %f %f %f %d", &d.regression_radius, &d.regression_stride,
                 &d.regression_bandwidth, &d.regression_tolerance, &d.regression_ridge,
                 &d.blend_radius);
+  }
+  // PH_VIS="on radius range": the visibility feature's options.
+  if (const char* e = std::getenv("PH_VIS")) {
+    int on = 1;
+    std::sscanf(e, "%d %d %f", &on, &d.visibility_radius, &d.visibility_range);
+    d.visibility_feature = on != 0;
   }
   return d;
 }
@@ -366,6 +386,132 @@ int DenoiseExr(const std::string& path, int spp, const std::string& out) {
   return 0;
 }
 
+// The film of FILM.exr (raytrace::WriteFilmBuffers) denoised again: --denoise-film.
+int DenoiseFilm(const std::string& path, const std::string& out) {
+  Film film = ReadFilmBuffers(path);
+  if (const char* hi = std::getenv("PH_AOVS_FROM")) {
+    // The albedo, normal, depth and visibility of another frame (e.g. a 1024-spp render of
+    // the same view): how much better features would give (PH_HI_ALBEDO's measure).
+    const Film f = ReadFrame(hi, 1);
+    if (f.width != film.width || f.height != film.height) throw Error("PH_AOVS_FROM: size");
+    film.albedo = f.albedo;
+    film.normal = f.normal;
+    film.depth = f.depth;
+    auto in = OIIO::ImageInput::open(hi);
+    const OIIO::ImageSpec spec = in->spec();
+    const int v = spec.channelindex("visibility.Y");
+    if (v >= 0) {
+      std::vector<float> px(static_cast<size_t>(spec.width) * spec.height * spec.nchannels);
+      in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, px.data());
+      for (size_t i = 0; i < film.visibility.size(); ++i)
+        film.visibility[i] = px[i * spec.nchannels + v];
+    }
+  }
+  DenoiseOptions o = Tuned();
+  o.threads = 1;
+  const std::clock_t cpu = std::clock();
+  const auto img = Denoise(film, o);
+  std::printf("%s: denoised in %.3f CPU s\n", out.c_str(), CpuSeconds(cpu));
+  WriteRgbExr(out, film.width, film.height, img);
+  if (std::getenv("PH_STAGES")) {
+    // The stages alone, as OUT_atrous.exr and OUT_regression.exr (each the mean of the two
+    // halves' outputs) and OUT_atrous_full.exr (the à-trous passes on the whole beauty).
+    const std::string stem = out.substr(0, out.size() - 4);
+    DenoiseOptions full = o;
+    full.regression = false;
+    WriteRgbExr(stem + "_atrous_full.exr", film.width, film.height, Denoise(film, full));
+    const auto guide = denoise::MakeGuides(film);
+    std::vector<Color> at(film.beauty.size(), Color(0)), re(at);
+    for (const auto* half : {&film.beauty_even, &film.beauty_odd}) {
+      denoise::Demodulated d = denoise::Demodulate(guide, *half, film.variance, 2);
+      denoise::ClampFireflies(film, guide, o.firefly_sigma, 1, &d);
+      const auto clamped = d.c;
+      denoise::AtrousFilter(film, guide, o, 1, &d);
+      const auto r = denoise::RegressionFilter(film, guide, clamped, d, o, 1);
+      for (size_t i = 0; i < at.size(); ++i) {
+        at[i] += 0.5f * d.c[i] * guide[i].demod;
+        re[i] += 0.5f * r[i] * guide[i].demod;
+      }
+    }
+    {
+      // The regression on the whole beauty, guided by its à-trous output.
+      denoise::Demodulated d = denoise::Demodulate(guide, film.beauty, film.variance, 1);
+      denoise::ClampFireflies(film, guide, o.firefly_sigma, 1, &d);
+      const auto clamped = d.c;
+      denoise::AtrousFilter(film, guide, o, 1, &d);
+      const auto r = denoise::RegressionFilter(film, guide, clamped, d, o, 1);
+      std::vector<Color> whole(r.size());
+      for (size_t i = 0; i < whole.size(); ++i)
+        whole[i] = r[i] * guide[i].demod;
+      WriteRgbExr(stem + "_regression_full.exr", film.width, film.height, whole);
+    }
+    WriteRgbExr(stem + "_atrous.exr", film.width, film.height, at);
+    WriteRgbExr(stem + "_regression.exr", film.width, film.height, re);
+  }
+  return 0;
+}
+
+// A log-scaled grey map of per-pixel errors e (1e-5 black .. 1e-1 white) as a PNG.
+void WriteErrorMap(const std::string& path, const std::vector<double>& e, int w, int h) {
+  std::vector<double> box(e.size(), 0);
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
+      double sum = 0;
+      int n = 0;
+      for (int qy = std::max(0, y - 1); qy <= std::min(h - 1, y + 1); ++qy) {
+        for (int qx = std::max(0, x - 1); qx <= std::min(w - 1, x + 1); ++qx, ++n)
+          sum += e[static_cast<size_t>(qy) * w + qx];
+      }
+      box[static_cast<size_t>(y) * w + x] = sum / n;
+    }
+  }
+  std::vector<uint8_t> rgb(e.size() * 3);
+  for (size_t i = 0; i < e.size(); ++i) {
+    const double t = std::clamp((std::log10(std::max(box[i], 1e-12)) + 5) / 4, 0.0, 1.0);
+    rgb[3 * i] = rgb[3 * i + 1] = rgb[3 * i + 2] = static_cast<uint8_t>(std::lround(255 * t));
+  }
+  WritePng(path, w, h, rgb);
+}
+
+std::vector<char> g_geometric_edge;
+
+// The materials of a frame (its id.material), or empty; also fills g_geometric_edge.
+std::vector<float> ReadMaterials(const std::string& path, int w, int h) {
+  auto in = OIIO::ImageInput::open(path);
+  if (!in) throw Error("cannot open " + path);
+  const OIIO::ImageSpec spec = in->spec();
+  const int c = spec.channelindex("id.material");
+  if (c < 0 || spec.width != w || spec.height != h)
+    throw Error(path + ": no id.material of the references' size");
+  std::vector<float> px(static_cast<size_t>(spec.width) * spec.height * spec.nchannels);
+  if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, px.data()))
+    throw Error("cannot read " + path);
+  std::vector<float> m(static_cast<size_t>(w) * h);
+  for (size_t i = 0; i < m.size(); ++i)
+    m[i] = px[i * spec.nchannels + c];
+  // Geometric edges: a 3×3 neighbour whose normal turns by more than ~25° or whose depth
+  // differs by more than 1%.
+  const int nx = spec.channelindex("N.X"), z = spec.channelindex("depth.Z");
+  g_geometric_edge.assign(m.size(), 0);
+  if (nx >= 0 && z >= 0) {
+    for (int y = 0; y < h; ++y) {
+      for (int x = 0; x < w; ++x) {
+        const size_t p = static_cast<size_t>(y) * w + x;
+        const float* a = &px[p * spec.nchannels];
+        for (int dy = -1; dy <= 1; ++dy) {
+          for (int dx = -1; dx <= 1; ++dx) {
+            const int qx = std::clamp(x + dx, 0, w - 1), qy = std::clamp(y + dy, 0, h - 1);
+            const float* b = &px[(static_cast<size_t>(qy) * w + qx) * spec.nchannels];
+            const float dot = a[nx] * b[nx] + a[nx + 1] * b[nx + 1] + a[nx + 2] * b[nx + 2];
+            if (dot < 0.9f || std::abs(a[z] - b[z]) > 0.01f * a[z]) g_geometric_edge[p] = 1;
+          }
+        }
+      }
+    }
+  }
+  return m;
+}
+
 // relMSE and SSIM of each image against the first.
 int Compare(int argc, char** argv) {
   Setup s;
@@ -418,6 +564,34 @@ int CompareCorrected(int argc, char** argv) {
   noise /= 3.0 * ref.size();
   std::printf("reference noise (subtracted) %11.3e; R1 vs R2 relMSE %11.3e\n", noise,
               RelativeMse(r1, r2));
+  const char* map_dir = std::getenv("PH_ERROR_MAP");
+  const char* materials_path = std::getenv("PH_MATERIALS");
+  std::vector<float> material;
+  if (materials_path) material = ReadMaterials(materials_path, w, h);
+  // Per pixel: the references' noise term (R1 − R2)² / 4 / (R² + 0.01), channels summed.
+  std::vector<double> ref_noise(ref.size(), 0);
+  for (size_t i = 0; i < ref.size(); ++i) {
+    for (int c = 0; c < 3; ++c) {
+      const double d = r1[i][c] - r2[i][c];
+      ref_noise[i] += d * d / 4 / (ref[i][c] * ref[i][c] + 0.01);
+    }
+  }
+  if (map_dir) {
+    std::vector<double> e(ref_noise);
+    for (double& v : e)
+      v /= 3;
+    WriteErrorMap((fs::path(map_dir) / "ref_noise.png").string(), e, w, h);
+  }
+  if (!material.empty()) {
+    std::printf("materials (pixels):");
+    std::vector<int> count(64, 0);
+    for (const float m : material)
+      ++count[std::clamp(static_cast<int>(m) + 1, 0, 63)];
+    for (int m = 0; m < 64; ++m) {
+      if (count[m]) std::printf(" %d:%d", m - 1, count[m]);
+    }
+    std::printf("\n");
+  }
   std::printf("%-60s %11s %11s %8s\n", "image", "relMSE", "corrected", "SSIM");
   for (int i = 4; i < argc; ++i) {
     const std::string arg = argv[i];
@@ -438,6 +612,72 @@ int CompareCorrected(int argc, char** argv) {
     }
     const double e = RelativeMse(img, ref);
     std::printf("%-60s %11.3e %11.3e %8.4f\n", argv[i], e, e - noise, Ssim(img, ref, w, h));
+    std::vector<double> err(ref.size(), 0);
+    for (size_t p = 0; p < ref.size(); ++p) {
+      for (int c = 0; c < 3; ++c) {
+        const double d = img[p][c] - ref[p][c];
+        err[p] += d * d / (ref[p][c] * ref[p][c] + 0.01);
+      }
+    }
+    if (map_dir && std::getenv("PH_DIFF_MAP")) {
+      // The error less the first image's (the references' noise cancels), box-averaged over
+      // 5×5: red where this image is worse, green where better, full at ±1e-2.
+      static std::vector<double> first;
+      if (first.empty()) first = err;
+      std::vector<uint8_t> rgb(3 * ref.size(), 0);
+      for (int y = 0; y < h; ++y) {
+        for (int x = 0; x < w; ++x) {
+          double sum = 0;
+          int cnt = 0;
+          for (int qy = std::max(0, y - 2); qy <= std::min(h - 1, y + 2); ++qy) {
+            for (int qx = std::max(0, x - 2); qx <= std::min(w - 1, x + 2); ++qx, ++cnt) {
+              const size_t q = static_cast<size_t>(qy) * w + qx;
+              sum += (err[q] - first[q]) / 3;
+            }
+          }
+          const double d = sum / cnt;
+          const double t = std::clamp(std::sqrt(std::abs(d) / 1e-2), 0.0, 1.0);
+          const size_t p = static_cast<size_t>(y) * w + x;
+          rgb[3 * p + (d > 0 ? 0 : 1)] = static_cast<uint8_t>(std::lround(255 * t));
+        }
+      }
+      const std::string stem = fs::path(arg).stem();
+      WritePng((fs::path(map_dir) / (stem + "_diff.png")).string(), w, h, rgb);
+    }
+    if (map_dir) {
+      std::vector<double> m(err);
+      for (double& v : m)
+        v /= 3;
+      const std::string stem = fs::path(arg.substr(0, raw ? arg.size() - 4 : arg.size())).stem();
+      WriteErrorMap((fs::path(map_dir) / (stem + (raw ? "_raw" : "") + "_err.png")).string(), m, w,
+                    h);
+    }
+    if (!material.empty()) {
+      // The corrected error by material and on the pixels beside another material.
+      std::vector<double> by(64, 0);
+      double edge = 0, geo = 0;
+      for (int y = 0; y < h; ++y) {
+        for (int x = 0; x < w; ++x) {
+          const size_t p = static_cast<size_t>(y) * w + x;
+          const double c = (err[p] - ref_noise[p]) / (3.0 * ref.size());
+          by[std::clamp(static_cast<int>(material[p]) + 1, 0, 63)] += c;
+          bool beside = false;
+          for (int dy = -1; dy <= 1; ++dy) {
+            for (int dx = -1; dx <= 1; ++dx) {
+              const int qx = std::clamp(x + dx, 0, w - 1), qy = std::clamp(y + dy, 0, h - 1);
+              beside |= material[static_cast<size_t>(qy) * w + qx] != material[p];
+            }
+          }
+          if (beside) edge += c;
+          if (g_geometric_edge[p]) geo += c;
+        }
+      }
+      std::printf("  by material:");
+      for (int m = 0; m < 64; ++m) {
+        if (by[m] != 0) std::printf(" %d:%.2e", m - 1, by[m]);
+      }
+      std::printf(" edge %.2e geometric %.2e\n", edge, geo);
+    }
   }
   return 0;
 }
@@ -446,6 +686,23 @@ int Main(int argc, char** argv) {
   if (argc >= 4 && std::string(argv[1]) == "--compare") return Compare(argc, argv);
   if (argc >= 5 && std::string(argv[1]) == "--compare-corrected")
     return CompareCorrected(argc, argv);
+  if (argc == 6 && std::string(argv[1]) == "--dump-row") {
+    // --dump-row IMAGE.exr Y X0 X1: every channel of pixels (X0..X1, Y), one line each.
+    auto in = OIIO::ImageInput::open(argv[2]);
+    if (!in) return 1;
+    const OIIO::ImageSpec spec = in->spec();
+    std::vector<float> px(static_cast<size_t>(spec.width) * spec.height * spec.nchannels);
+    in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, px.data());
+    const int y = std::atoi(argv[3]);
+    for (int c = 0; c < spec.nchannels; ++c) {
+      std::printf("%-14s", spec.channelnames[c].c_str());
+      for (int x = std::atoi(argv[4]); x <= std::atoi(argv[5]); ++x)
+        std::printf(" %8.4f", px[(static_cast<size_t>(y) * spec.width + x) * spec.nchannels + c]);
+      std::printf("\n");
+    }
+    return 0;
+  }
+  if (argc == 4 && std::string(argv[1]) == "--denoise-film") return DenoiseFilm(argv[2], argv[3]);
   if (argc == 5 && std::string(argv[1]) == "--denoise-exr")
     return DenoiseExr(argv[2], std::atoi(argv[3]), argv[4]);
   Setup s;

@@ -262,7 +262,9 @@ TEST(Denoiser, TheVisibilityFeatureKeepsAThinShadow) {
   const double before = shadow_error(s.film.beauty);
   const double with = shadow_error(Denoise(s.film)), no = shadow_error(Denoise(s.film, without));
   std::printf("shadow MSE: noisy %.3g, without the feature %.3g, with it %.3g\n", before, no, with);
-  // Measured: 0.00214 noisy, 0.00060 without the feature, 0.00036 with it.
+  // Measured: 0.00214 noisy, 0.00181 without the feature, 0.00026 with it (0.00060 and 0.00036
+  // with the regression tolerance 0.2 of before: 0.4 lets the fit blur a step that no feature
+  // explains more).
   EXPECT_LT(with, 0.7 * no);
   EXPECT_LT(with, before / 5);
 }

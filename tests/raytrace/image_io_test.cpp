@@ -6,6 +6,7 @@
 
 #include <unistd.h>
 
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 
@@ -87,6 +88,53 @@ TEST(ImageIo, ExrHasLayersTypesAndMetadata) {
   EXPECT_NEAR(rgb[3].x, 0.3f, 1e-3);
   EXPECT_FLOAT_EQ(rgb[3].z, 2);
   fs::remove_all(dir);
+}
+
+// The film's buffers come back bit for bit (the denoiser's input, for --denoise-film); buffers
+// the film lacks stay empty, and a file without the beauty is not a film.
+TEST(ImageIo, FilmBuffersRoundTrip) {
+  const fs::path dir = TempDir();
+  Film f = TestFilm();
+  for (int i = 0; i < 8; ++i) {
+    f.variance[i] = Color(1e-3f * i, 2e-3f, 3e-3f);
+    f.sample_count[i] = 16.0f + i;
+    f.coverage[i] = 0.125f * i;
+    f.visibility[i] = 1 - 0.1f * i;
+  }
+  f.beauty_even = f.beauty;
+  f.beauty_odd.assign(8, Color(0.25f, 1e-7f, 3.5f));
+  const std::string path = (dir / "film.exr").string();
+  WriteFilmBuffers(path, f);
+  const Film g = ReadFilmBuffers(path);
+  ASSERT_EQ(g.width, 4);
+  ASSERT_EQ(g.height, 2);
+  auto same = [](const std::vector<Color>& a, const std::vector<Color>& b) {
+    return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(Color)) == 0;
+  };
+  EXPECT_TRUE(same(g.beauty, f.beauty));
+  EXPECT_TRUE(same(g.beauty_even, f.beauty_even));
+  EXPECT_TRUE(same(g.beauty_odd, f.beauty_odd));
+  EXPECT_TRUE(same(g.variance, f.variance));
+  EXPECT_TRUE(same(g.albedo, f.albedo));
+  EXPECT_TRUE(same(g.normal, f.normal));
+  EXPECT_EQ(g.depth, f.depth);
+  EXPECT_EQ(g.object_id, f.object_id);
+  EXPECT_EQ(g.material_id, f.material_id);
+  EXPECT_EQ(g.sample_count, f.sample_count);
+  EXPECT_EQ(g.coverage, f.coverage);
+  EXPECT_EQ(g.visibility, f.visibility);
+
+  f.beauty_even.clear();
+  f.beauty_odd.clear();
+  WriteFilmBuffers(path, f);
+  const Film h = ReadFilmBuffers(path);
+  EXPECT_TRUE(h.beauty_even.empty());
+  EXPECT_TRUE(h.beauty_odd.empty());
+  EXPECT_TRUE(same(h.beauty, f.beauty));
+
+  const std::string rgb = (dir / "rgb.exr").string();
+  WriteRgbExr(rgb, 4, 2, f.beauty);
+  EXPECT_THROW(ReadFilmBuffers(rgb), Error);
 }
 
 TEST(ImageIo, PngRoundTripAndErrors) {

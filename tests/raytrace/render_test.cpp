@@ -10,6 +10,7 @@
 #include <string>
 
 #include "core/error.h"
+#include "raytrace/microfacet.h"
 #include "raytrace/sampler.h"
 #include "tests/raytrace/test_scenes.h"
 
@@ -526,6 +527,37 @@ TEST(Render, AovsDescribeTheFirstHit) {
   EXPECT_NEAR(film.depth[5], 2, 0.01);  // view-axis distance to the plane 2 m below
   EXPECT_EQ(film.object_id[5], 0);
   EXPECT_EQ(film.material_id[5], m);
+}
+
+// A clear coat's albedo AOV is the sum of its layers' albedos (as OpenImageDenoise asks): its
+// Fresnel reflectance at the view angle and the base seen through it. Head-on, an IOR of 1.5
+// reflects ((1.5 − 1) / (1.5 + 1))² = 4%; at 60° from the normal, FrDielectric(0.5) = 8.9%.
+TEST(Render, ACoatsAlbedoIsItsReflectancePlusTheBaseSeenThroughIt) {
+  Scene scene;
+  MaterialParams coat;
+  coat.name = "coat";
+  coat.kind = MaterialKind::kCoated;
+  coat.base_color = {0.8f, 0.1f, 0.02f};
+  coat.ior = 1.5f;
+  coat.roughness = 0.1f;
+  const int m = scene.AddMaterial(Material(coat));
+  scene.AddMesh(MakeFloor(100, -1, m));
+  scene.AddLight(MakeUniformEnvironment(Color(1)));
+  scene.Commit();
+  for (const float angle_deg : {0.0f, 60.0f}) {
+    SCOPED_TRACE(angle_deg);
+    const float a = angle_deg * kPi / 180;
+    CameraParams cp;
+    cp.eye = {0, 1, 0};
+    cp.look_at = {std::sin(a), 1 - std::cos(a), 0};
+    cp.up = angle_deg == 0 ? Vec3(0, 0, -1) : Vec3(0, 1, 0);
+    cp.fov_y_deg = 1;  // every pixel sees the floor at nearly the same angle
+    const Film film = Render(scene, Camera(cp, 4, 4), Small(4, 4));
+    const float f = FrDielectric(std::cos(a), 1.5f);
+    EXPECT_NEAR(f, angle_deg == 0 ? 0.04f : 0.089f, 1e-3);
+    for (int c = 0; c < 3; ++c)
+      EXPECT_NEAR(film.albedo[5][c], coat.base_color[c] * (1 - f) + f, 2e-3) << c;
+  }
 }
 
 // Static meshes answer hits from per-triangle records, deformable ones through the index
