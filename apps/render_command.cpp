@@ -93,6 +93,12 @@ std::string ShutterText(const ph::raytrace::ShutterOptions& s, int steps) {
   return text;
 }
 
+// The adaptive.error key's value for the preset's choice.
+std::string AdaptiveErrorName(ph::config::RenderPreset::AdaptiveError e) {
+  using E = ph::config::RenderPreset::AdaptiveError;
+  return e == E::kBeauty ? "beauty" : e == E::kDenoised ? "denoised" : "denoised_cv";
+}
+
 // Warnings of the score and the solver, once, before any frame: a few lines and a count.
 void PrintWarnings(const std::vector<std::string>& warnings) {
   const size_t shown = std::min<size_t>(warnings.size(), 8);
@@ -115,6 +121,12 @@ void Run(RenderFlags f) {
   const int max_depth = f.max_depth > 0 ? f.max_depth : preset.max_depth;
   const double fps = f.fps > 0 ? f.fps : preset.fps;
   const bool denoise = f.no_denoise ? false : (f.denoise || preset.denoise);
+  const bool denoised_error =
+      preset.adaptive.enabled && preset.adaptive_error != RenderPreset::AdaptiveError::kBeauty;
+  if (denoised_error && !(denoise && preset.denoise_regression)) {
+    throw Error("render: adaptive.error \"" + AdaptiveErrorName(preset.adaptive_error) +
+                "\" needs the denoiser and its regression stage");
+  }
   // Motion blur (issue 6): the bundled film preset 180° over 5 poses, the others off.
   const double shutter_deg = f.shutter_deg >= 0 ? f.shutter_deg : preset.shutter_deg;
   const int shutter_steps = f.shutter_steps > 0 ? f.shutter_steps : preset.shutter_steps;
@@ -207,7 +219,9 @@ void Run(RenderFlags f) {
                    {{"enabled", preset.adaptive.enabled},
                     {"min_spp", preset.adaptive.min_spp},
                     {"target_relative_error", preset.adaptive.target_relative_error},
-                    {"dark_floor", preset.adaptive.dark_floor}}}};
+                    {"dark_floor", preset.adaptive.dark_floor},
+                    {"mean_spp", preset.adaptive.mean_spp},
+                    {"error", AdaptiveErrorName(preset.adaptive_error)}}}};
   j["motion"] = ConfigJson(f.motion, motion_options);
   j["frames_per_second"] = fps;
   j["frame_count"] = frame_count;
@@ -252,6 +266,7 @@ void Run(RenderFlags f) {
   meta.seed = f.seed;
   meta.version = PH_VERSION;
   meta.frames_per_second = fps;
+  meta.sample_counts = ro.adaptive.enabled;
   meta.attributes = {{"score", f.score.score},
                      {"scoreSha256", j["score_sha256"].get<std::string>()},
                      {"preset", f.preset},
@@ -270,6 +285,16 @@ void Run(RenderFlags f) {
     denoise_options.emplace(spp < 8 ? rt::FewSampleDenoiseOptions() : rt::DenoiseOptions{});
     denoise_options->threads = threads;
     denoise_options->regression = preset.denoise_regression;
+  }
+  if (denoised_error) {
+    // Between passes the film so far is denoised in halves and the samples go where the
+    // denoised frame is still wrong. Its cost: 0.26 CPU s a pass on the issue-6 crop (192×160,
+    // one thread), 1.0 s for the 4 passes from 16 to 64 spp, 3.5% of the 64-spp frame's 29 s.
+    const bool cv = preset.adaptive_error == RenderPreset::AdaptiveError::kDenoisedCrossValidated;
+    ro.adaptive_errors = [d = *denoise_options, floor = ro.adaptive.dark_floor,
+                          cv](const rt::Film& film) {
+      return rt::DenoisedRelativeErrors(film, d, floor, cv);
+    };
   }
 
   RenderJobOptions job;
@@ -303,8 +328,8 @@ void AddRenderCommand(CLI::App& app) {
       "render", "Render the movie's frames of a score (EXR + PNG), resumable; see make_movie.sh");
   AddScoreFlags(cmd, &f->score);
   cmd->add_option("--preset", f->preset,
-                  "Size, samples, fps, denoising and skin: test, preview or film (or a preset of "
-                  "--render-config)")
+                  "Size, samples, fps, denoising and skin: test, preview, film or "
+                  "film-adaptive (or a preset of --render-config)")
       ->capture_default_str();
   cmd->add_option("--render-config", f->render_config,
                   "Presets file (config/render/presets.toml; a preset needs only the keys it "

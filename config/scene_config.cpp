@@ -453,6 +453,11 @@ void VisitScene(Io& io, T& o) {
 constexpr std::pair<const char*, RenderPreset::Skin> kSkinModels[] = {
     {"subsurface", RenderPreset::Skin::kSubsurface}, {"surface", RenderPreset::Skin::kSurface}};
 
+constexpr std::pair<const char*, RenderPreset::AdaptiveError> kAdaptiveErrors[] = {
+    {"beauty", RenderPreset::AdaptiveError::kBeauty},
+    {"denoised", RenderPreset::AdaptiveError::kDenoised},
+    {"denoised_cv", RenderPreset::AdaptiveError::kDenoisedCrossValidated}};
+
 template <typename Io, typename T>
 void VisitRenderPreset(Io& io, T& p) {
   io.Integer("width", &p.width, 1, 16384);
@@ -470,10 +475,18 @@ void VisitRenderPreset(Io& io, T& p) {
     a.Integer("min_spp", &p.adaptive.min_spp, 1, 1 << 20);
     a.Number("target_relative_error", &p.adaptive.target_relative_error, 1e-6, 10);
     a.Number("dark_floor", &p.adaptive.dark_floor, 0, 1e6);
+    a.Number("mean_spp", &p.adaptive.mean_spp, 0, 1 << 16);
+    a.Enum("error", &p.adaptive_error, kAdaptiveErrors);
   });
   io.Validate([&] {
     if (p.adaptive.enabled && p.adaptive.min_spp > p.spp)
       throw Error("adaptive.min_spp must not exceed spp");
+    if (p.adaptive.enabled && p.adaptive.mean_spp != 0 &&
+        !(p.adaptive.mean_spp >= p.adaptive.min_spp && p.adaptive.mean_spp <= p.spp))
+      throw Error("adaptive.mean_spp must be 0 or lie in [adaptive.min_spp, spp]");
+    if (p.adaptive.enabled && p.adaptive_error != RenderPreset::AdaptiveError::kBeauty &&
+        !(p.denoise && p.denoise_regression))
+      throw Error("adaptive.error \"denoised\" needs denoise and denoise_regression");
   });
 }
 
@@ -572,7 +585,16 @@ RenderPresets DefaultRenderPresets() {
   film.denoise = true;
   film.shutter_deg = 180;
   film.shutter_steps = 5;
-  return {{"test", test}, {"preview", preview}, {"film", film}};
+  // The film's frame with its samples where the denoised frame is still wrong: 61 a pixel on
+  // average from 16 (at most 1024), in about the time of 64 everywhere (raytrace/render.h).
+  RenderPreset film_adaptive = film;
+  film_adaptive.spp = 1024;
+  film_adaptive.adaptive.enabled = true;
+  film_adaptive.adaptive.min_spp = 16;
+  film_adaptive.adaptive.mean_spp = 61;
+  film_adaptive.adaptive.dark_floor = 0.1f;
+  film_adaptive.adaptive_error = RenderPreset::AdaptiveError::kDenoised;
+  return {{"test", test}, {"preview", preview}, {"film", film}, {"film-adaptive", film_adaptive}};
 }
 
 std::string RenderPresetsToToml(const RenderPresets& presets) {

@@ -49,6 +49,11 @@ struct RenderPreset {
   double shutter_deg = 0;  // motion blur: the shutter angle, deg of the frame interval (0: off)
   int shutter_steps = 3;   // times per frame the moving geometry is posed at (2.. with a shutter)
   raytrace::AdaptiveOptions adaptive;  // off unless adaptive.enabled
+  // What adaptive sampling measures each pixel's error by (adaptive.error): the beauty's own
+  // σ_mean, or the denoiser's estimate of its output's error (raytrace::DenoisedRelativeErrors,
+  // optionally cross-validated; needs denoise and denoise_regression).
+  enum class AdaptiveError { kBeauty, kDenoised, kDenoisedCrossValidated };
+  AdaptiveError adaptive_error = AdaptiveError::kBeauty;
 };
 
 // Presets by name.
@@ -60,7 +65,7 @@ using RenderPresets = std::map<std::string, RenderPreset>;
 RenderPresets LoadRenderPresets(const std::filesystem::path& path);
 RenderPresets ParseRenderPresets(std::string_view text, const std::string& source_name);
 
-// The bundled presets, test, preview and film (a test checks that config/render/presets.toml
+// The bundled presets, test, preview, film and film-adaptive (a test checks that config/render/presets.toml
 // says the same).
 RenderPresets DefaultRenderPresets();
 

@@ -49,7 +49,9 @@ void WriteExr(const std::string& path, const Film& film, const ExrMetadata& meta
   const bool denoised = film.denoised.size() == film.beauty.size();
   const bool variance = film.variance.size() == film.beauty.size();
   const bool visibility = film.visibility.size() == film.beauty.size();
-  const int nc = 12 + (variance ? 3 : 0) + (visibility ? 1 : 0) + (denoised ? 3 : 0);
+  const bool samples = meta.sample_counts && film.sample_count.size() == film.beauty.size();
+  const int nc =
+      12 + (variance ? 3 : 0) + (visibility ? 1 : 0) + (denoised ? 3 : 0) + (samples ? 1 : 0);
   OIIO::ImageSpec spec(film.width, film.height, nc, OIIO::TypeDesc::FLOAT);
   spec.channelnames = {"R",   "G",   "B",   "albedo.R", "albedo.G",  "albedo.B",
                        "N.X", "N.Y", "N.Z", "depth.Z",  "id.object", "id.material"};
@@ -57,11 +59,13 @@ void WriteExr(const std::string& path, const Film& film, const ExrMetadata& meta
   if (variance) names.insert(names.end(), {"variance.R", "variance.G", "variance.B"});
   if (visibility) names.push_back("visibility.Y");
   if (denoised) names.insert(names.end(), {"raw.R", "raw.G", "raw.B"});
+  if (samples) names.push_back("samples.Y");
   spec.channelformats.assign(nc, OIIO::TypeDesc::FLOAT);
   for (int c = 0; c < 3; ++c)
     spec.channelformats[c] = OIIO::TypeDesc::HALF;
   if (denoised) {
-    for (int c = nc - 3; c < nc; ++c)
+    const int raw = nc - 3 - (samples ? 1 : 0);
+    for (int c = raw; c < raw + 3; ++c)
       spec.channelformats[c] = OIIO::TypeDesc::HALF;
   }
   spec.attribute("compression", "zip");
@@ -102,6 +106,12 @@ void WriteExr(const std::string& path, const Film& film, const ExrMetadata& meta
   for (const auto& [name, value] : meta.attributes)
     spec.attribute("pianohands:" + name, value);
   spec.attribute("pianohands:nonFiniteSamples", static_cast<int>(meta.non_finite));
+  if (samples) {
+    double total = 0;
+    for (const float n : film.sample_count)
+      total += n;
+    spec.attribute("pianohands:meanSpp", static_cast<float>(total / film.sample_count.size()));
+  }
 
   std::vector<float> data(static_cast<size_t>(film.width) * film.height * nc);
   for (size_t i = 0; i < film.beauty.size(); ++i) {
@@ -127,6 +137,7 @@ void WriteExr(const std::string& path, const Film& film, const ExrMetadata& meta
       for (int c = 0; c < 3; ++c)
         px[k++] = std::min(film.beauty[i][c], 65000.0f);
     }
+    if (samples) px[k++] = film.sample_count[i];
   }
   WriteThenRename(path, spec, OIIO::TypeDesc::FLOAT, data.data());
 }

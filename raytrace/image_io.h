@@ -26,6 +26,9 @@ struct ExrMetadata {
   // The render time and the capture date change from run to run; true leaves both out, so
   // that a rerun of a frame gives the same bytes.
   bool reproducible = false;
+  // Adaptive sampling: true adds a float samples.Y channel, each pixel's camera samples
+  // (Film::sample_count), and pianohands:meanSpp, their mean over the film.
+  bool sample_counts = false;
   // More string attributes, each written as pianohands:<name> (a job's render settings).
   std::vector<std::pair<std::string, std::string>> attributes;
 };

@@ -150,6 +150,99 @@ int PlanPass(const Film& film, const std::vector<PixelSums>& sums, const RenderO
   return active;
 }
 
+// The film's total after the pass that follows one of `total` samples: 1.5 times it, at most
+// the budget. Passes are cheap (the planner's error estimate is: the denoiser's in halves costs
+// a few % of a 64-spp render each time) and the later ones place their samples on better
+// estimates. On the overhead Für Elise crop (issue 6: 64 spp on average from 16, the
+// denoiser's error, dark floor 0.1), corrected relMSE: doubling 7.65e-4, × 4 8.12e-4, × 1.5
+// 7.37e-4 (run-to-run spread of about ±2%).
+int64_t NextBudgetTotal(int64_t total, int64_t budget) {
+  return std::min(total + total / 2, budget);
+}
+
+// Samples each pixel takes in the next budget pass, which brings the film's total to `total`
+// (see AdaptiveOptions::mean_spp); returns the pixels that take any.
+int PlanBudgetPass(const Film& film, const std::vector<PixelSums>& sums, const RenderOptions& o,
+                   int64_t total, std::vector<int>* count) {
+  const size_t n = film.beauty.size();
+  const std::vector<float> e =
+      o.adaptive_errors ? o.adaptive_errors(film) : RelativeErrors(film, o.adaptive.dark_floor);
+  PH_CHECK(e.size() == n);
+  // Per-sample squared errors e² n, then their 3×3 means.
+  std::vector<double> v(n), s(n);
+  for (size_t i = 0; i < n; ++i) {
+    const double ei = std::isfinite(e[i]) ? e[i] : 0.0;
+    v[i] = ei * ei * sums[i].samples;
+  }
+  double mean_s = 0;
+  for (int y = 0; y < film.height; ++y) {
+    for (int x = 0; x < film.width; ++x) {
+      double sum = 0;
+      int k = 0;
+      for (int qy = std::max(y - 1, 0); qy <= std::min(y + 1, film.height - 1); ++qy) {
+        for (int qx = std::max(x - 1, 0); qx <= std::min(x + 1, film.width - 1); ++qx) {
+          sum += v[film.Index(qx, qy)];
+          ++k;
+        }
+      }
+      const size_t idx = film.Index(x, y);
+      s[idx] = std::sqrt(sum / k);
+      mean_s += s[idx];
+    }
+  }
+  mean_s /= static_cast<double>(n);
+  // A pixel of no measured error (all its samples agreed) still gets a share of what the
+  // others cannot take, so that the budget is spent; where every pixel measured none, evenly.
+  const double least = mean_s > 0 ? 1e-3 * mean_s : 1.0;
+  for (double& si : s)
+    si = std::max(si, least);
+  // λ by bisection on the total it gives, which rises with it: Σ clamp(λ s, n, spp).
+  auto wanted = [&](double lambda) {
+    double t = 0;
+    for (size_t i = 0; i < n; ++i)
+      t += std::clamp(lambda * s[i], static_cast<double>(sums[i].samples),
+                      static_cast<double>(o.spp));
+    return t;
+  };
+  double lo = 0, hi = 1;
+  while (wanted(hi) < static_cast<double>(total) && hi < 1e300)
+    hi *= 2;
+  for (int it = 0; it < 100 && hi > lo * (1 + 1e-12); ++it) {
+    const double mid = 0.5 * (lo + hi);
+    (wanted(mid) < static_cast<double>(total) ? lo : hi) = mid;
+  }
+  // Whole samples: each pixel's share rounded down, then one more to the pixels of the largest
+  // fractions (ties to the lower index) until the total is reached.
+  std::vector<double> frac(n, -1);
+  int64_t given = 0;
+  for (size_t i = 0; i < n; ++i) {
+    const int have = sums[i].samples;
+    const double want =
+        std::clamp(hi * s[i], static_cast<double>(have), static_cast<double>(o.spp));
+    const int whole = static_cast<int>(std::floor(want));
+    (*count)[i] = whole - have;
+    given += whole;
+    if (whole < o.spp) frac[i] = want - whole;
+  }
+  if (given < total) {
+    std::vector<uint32_t> order(n);
+    for (size_t i = 0; i < n; ++i)
+      order[i] = static_cast<uint32_t>(i);
+    const auto before = [&](uint32_t a, uint32_t b) {
+      return frac[a] != frac[b] ? frac[a] > frac[b] : a < b;
+    };
+    const size_t extra = static_cast<size_t>(std::min<int64_t>(total - given, n));
+    std::nth_element(order.begin(), order.begin() + (extra - 1), order.end(), before);
+    for (size_t k = 0; k < extra; ++k) {
+      if (frac[order[k]] >= 0) ++(*count)[order[k]];
+    }
+  }
+  int active = 0;
+  for (size_t i = 0; i < n; ++i)
+    active += (*count)[i] > 0;
+  return active;
+}
+
 }  // namespace
 
 Film Render(const Scene& scene, const Camera& camera, const RenderOptions& o, RenderStats* stats) {
@@ -166,6 +259,10 @@ Film Render(const Scene& scene, const Camera& camera, const RenderOptions& o, Re
     throw Error(
         "render: adaptive sampling needs min_spp >= 1, a positive error target and a "
         "non-negative dark floor");
+  }
+  const bool budget = o.adaptive.enabled && o.adaptive.mean_spp != 0;
+  if (budget && !(o.adaptive.mean_spp >= o.adaptive.min_spp && o.adaptive.mean_spp <= o.spp)) {
+    throw Error("render: an adaptive sample budget (mean_spp) must lie in [min_spp, spp]");
   }
   const Filter filter(o.filter);
   const auto start = std::chrono::steady_clock::now();
@@ -189,8 +286,19 @@ Film Render(const Scene& scene, const Camera& camera, const RenderOptions& o, Re
   // seed (and, between passes, on the previous pass's film).
   std::vector<TileWork> work(threads);
   int passes = 0;
-  for (int active = static_cast<int>(count.size()); active > 0;
-       active = adaptive ? PlanPass(film, sums, o, &count) : 0) {
+  // With a budget: the film's total after the current pass, and the budget.
+  const int64_t pixels = static_cast<int64_t>(count.size());
+  int64_t total = pixels * (adaptive ? o.adaptive.min_spp : o.spp);
+  const int64_t budget_total =
+      budget ? std::llround(static_cast<double>(o.adaptive.mean_spp) * pixels) : 0;
+  auto plan = [&]() -> int {
+    if (!adaptive) return 0;
+    if (!budget) return PlanPass(film, sums, o, &count);
+    if (total >= budget_total) return 0;
+    total = NextBudgetTotal(total, budget_total);
+    return PlanBudgetPass(film, sums, o, total, &count);
+  };
+  for (int active = static_cast<int>(count.size()); active > 0; active = plan()) {
     ++passes;
     std::atomic<int> next{0};
     auto worker = [&](int t) {

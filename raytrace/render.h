@@ -16,11 +16,31 @@ namespace ph::raytrace {
 // luminance + dark_floor, the largest in the pixel's 3×3 neighbourhood) is above the target,
 // up to RenderOptions::spp. Passes end at barriers and each pixel's samples keep their
 // indices, so the result is the same at any thread count.
+//
+// With a budget (mean_spp > 0) the film takes exactly mean_spp × width × height samples
+// (rounded to a whole sample) instead, whatever the errors, with no pixel above
+// RenderOptions::spp: each pass takes the film's total to 1.5 times what it was (min_spp a
+// pixel, then 1.5 × min_spp on average, ..., then the rest of the budget) and shares it out
+// where it lowers the summed squared relative error most. A pixel whose mean has relative
+// error e after n samples has per-sample error s = e √n (the 3×3 mean of s² over its
+// neighbours, as one pixel's estimate is noisy); the sum of s² / n over the film is least for
+// its total when n ∝ s, so each pass gives every pixel max(n, λ s) samples (at most spp), λ
+// the one that spends the pass's total. (The threshold rule makes every e equal, n ∝ s²: for
+// a given total, too many samples for the noisiest pixels.) On issue 6's Für Elise crop, 61
+// spp on average from 16 by the denoiser's error (RenderOptions::adaptive_errors, dark floor
+// 0.1) takes the CPU time of 64 spp everywhere (within ±3%: the error estimates and the
+// samples' going to costlier pixels take the other 3 spp) and cuts the denoised frame's
+// corrected relMSE from 8.33e-4 to 6.56e-4 (means of three seeds), below the raw frame's at
+// 1024 spp (6.88e-4); the threshold rule by the beauty's error (target 0.12, floor 0.05) did
+// worse than the budget at the same time, and by the denoiser's error worse than uniform.
 struct AdaptiveOptions {
   bool enabled = false;
   int min_spp = 16;                     // samples every pixel takes (a power of two)
   float target_relative_error = 0.02f;  // stop when σ_mean / (L + dark_floor) is below this
   float dark_floor = 0.02f;             // W/(m²·sr): below it, errors count as absolute
+  // > 0: spend exactly this many samples a pixel on average, in [min_spp, spp], and ignore
+  // target_relative_error (see above). 0: stop at the target.
+  float mean_spp = 0;
 };
 
 // The shutter. Motion-blurred geometry (Scene::UpdateMesh and SetInstanceTransform with time

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <vector>
 
 #include "tests/apps/run_program.h"
 #include "tests/test_util.h"
@@ -101,6 +102,47 @@ TEST(RenderCommand, BadInputFailsWithAMessageAndNoFrame) {
   }
   for (const auto& e : fs::directory_iterator(dir))
     EXPECT_EQ(e.path().filename(), "log") << "left behind: " << e.path();
+}
+
+// Adaptive sampling with a budget, driven by the denoiser's own error: the EXR holds each
+// pixel's samples, which add up to the budget, and the record states the settings; without the
+// denoiser the same preset is an error.
+TEST(RenderCommand, AnAdaptiveBudgetByTheDenoisersError) {
+  const fs::path dir = fs::path(::testing::TempDir()) / "render_command_adaptive";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const fs::path presets = dir / "presets.toml";
+  std::ofstream(presets) << "[tiny]\nwidth = 16\nheight = 10\nspp = 32\nfps = 10\n"
+                            "denoise = true\ndenoise_regression = true\nskin = \"surface\"\n"
+                            "[tiny.adaptive]\nenabled = true\nmin_spp = 4\nmean_spp = 6.5\n"
+                            "dark_floor = 0.1\nerror = \"denoised\"\n";
+  const std::string base = "render " + Score().string() + " --render-config " + presets.string() +
+                           " --preset tiny --frames 2 --progress quiet";
+  const fs::path log = dir / "log";
+  ASSERT_EQ(RunProgram(base + " -o " + (dir / "a/b.%04d.exr").string(), log), 0)
+      << testing::ReadFile(log);
+  const nlohmann::json a = nlohmann::json::parse(testing::ReadFile(dir / "a/render.json"));
+  EXPECT_EQ(a["options"]["adaptive"]["error"], "denoised");
+  EXPECT_EQ(a["options"]["adaptive"]["mean_spp"], 6.5);
+  auto in = OIIO::ImageInput::open((dir / "a/b.0002.exr").string());
+  ASSERT_TRUE(in);
+  const int c = in->spec().channelindex("samples.Y");
+  ASSERT_GE(c, 0);
+  std::vector<float> n(16 * 10);
+  ASSERT_TRUE(in->read_image(0, 0, c, c + 1, OIIO::TypeDesc::FLOAT, n.data()));
+  double total = 0;
+  for (const float v : n) {
+    EXPECT_GE(v, 4);
+    EXPECT_LE(v, 32);
+    total += v;
+  }
+  EXPECT_EQ(total, 6.5 * 16 * 10);
+  EXPECT_FLOAT_EQ(in->spec().get_float_attribute("pianohands:meanSpp"), 6.5f);
+  in->close();
+  EXPECT_NE(RunProgram(base + " --no-denoise -o " + (dir / "b/b.%04d.exr").string(), log), 0);
+  EXPECT_NE(testing::ReadFile(log).find("needs the denoiser"), std::string::npos)
+      << testing::ReadFile(log);
+  fs::remove_all(dir);
 }
 
 // A presets file of the user's: a new preset with its own size, denoising and skin, which the

@@ -32,7 +32,7 @@ TEST(RenderPresets, BundledFileEqualsThePresetsInCode) {
   const RenderPresets file =
       LoadRenderPresets(testing::SourceDir() / "config" / "render" / "presets.toml");
   EXPECT_EQ(RenderPresetsToToml(file), RenderPresetsToToml(DefaultRenderPresets()));
-  ASSERT_EQ(file.size(), 3u);
+  ASSERT_EQ(file.size(), 4u);
   // Spot checks that the comparison is of real values.
   const RenderPreset& preview = file.at("preview");
   EXPECT_EQ(preview.width, 480);
@@ -46,6 +46,10 @@ TEST(RenderPresets, BundledFileEqualsThePresetsInCode) {
   EXPECT_EQ(file.at("preview").shutter_deg, 0.0);
   EXPECT_EQ(file.at("film").skin, Skin::kSubsurface);
   EXPECT_EQ(file.at("test").fps, 10.0);
+  const RenderPreset& adaptive = file.at("film-adaptive");
+  EXPECT_TRUE(adaptive.adaptive.enabled);
+  EXPECT_EQ(adaptive.adaptive.mean_spp, 61.0f);
+  EXPECT_EQ(adaptive.adaptive_error, RenderPreset::AdaptiveError::kDenoised);
 }
 
 TEST(RenderPresets, AFileChangesOnlyTheKeysItNamesAndNewPresetsStartFromPreview) {
@@ -54,7 +58,7 @@ TEST(RenderPresets, AFileChangesOnlyTheKeysItNamesAndNewPresetsStartFromPreview)
       "[draft]\nwidth = 320\nheight = 180\nskin = \"subsurface\"\n",
       "mine.toml");
   const RenderPresets bundled = DefaultRenderPresets();
-  ASSERT_EQ(p.size(), 4u);
+  ASSERT_EQ(p.size(), 5u);
   EXPECT_EQ(p.at("film").spp, 64);
   EXPECT_TRUE(p.at("film").adaptive.enabled);
   EXPECT_EQ(p.at("film").adaptive.min_spp, bundled.at("film").adaptive.min_spp);
@@ -74,6 +78,8 @@ TEST(RenderPresets, WrittenPresetsReadBackTheSame) {
   RenderPresets p = DefaultRenderPresets();
   p["preview"].spp = 8;
   p["preview"].adaptive = {true, 4, 0.05f, 0.01f};
+  p["film"].adaptive = {true, 16, 0.02f, 0.1f, 20};
+  p["film"].adaptive_error = RenderPreset::AdaptiveError::kDenoised;
   p["test"].skin = Skin::kSurface;
   p["wide"] = p["film"];
   p["wide"].width = 2560;
@@ -83,6 +89,9 @@ TEST(RenderPresets, WrittenPresetsReadBackTheSame) {
   EXPECT_EQ(back.at("preview").spp, 8);
   EXPECT_EQ(back.at("preview").adaptive.min_spp, 4);
   EXPECT_EQ(back.at("preview").adaptive.target_relative_error, 0.05f);
+  EXPECT_EQ(back.at("film").adaptive.mean_spp, 20);
+  EXPECT_EQ(back.at("film").adaptive_error, RenderPreset::AdaptiveError::kDenoised);
+  EXPECT_EQ(back.at("preview").adaptive_error, RenderPreset::AdaptiveError::kBeauty);
   EXPECT_EQ(back.at("test").skin, Skin::kSurface);
   EXPECT_EQ(back.at("wide").width, 2560);
   EXPECT_EQ(back.at("wide").spp, 24);
@@ -104,6 +113,14 @@ TEST(RenderPresets, BadFilesFailAtTheirLineAndColumn) {
        "presets.toml:1:1: preview: adaptive.min_spp must not exceed spp"},
       {"[preview.adaptive]\ntarget_relative_error = 0\n",
        "presets.toml:2:25: preview.adaptive.target_relative_error must lie in"},
+      {"[film.adaptive]\nenabled = true\nmean_spp = 8\n",
+       "presets.toml:1:1: film: adaptive.mean_spp must be 0 or lie in [adaptive.min_spp, spp]"},
+      {"[preview.adaptive]\nerror = \"variance\"\n",
+       "presets.toml:2:9: preview.adaptive.error must be one of \"beauty\", \"denoised\", "
+       "\"denoised_cv\""},
+      {"[preview]\nspp = 64\n[preview.adaptive]\nenabled = true\nerror = \"denoised\"\n",
+       "presets.toml:1:1: preview: adaptive.error \"denoised\" needs denoise and "
+       "denoise_regression"},
       {"fps = 30\n", "presets.toml:1:7: 'fps' must be a table"},
       {"[preview\nspp = 2\n", "presets.toml:1:"},
   };

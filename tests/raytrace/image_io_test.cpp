@@ -9,6 +9,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <vector>
 
 #include "core/error.h"
 #include "raytrace/display.h"
@@ -135,6 +136,39 @@ TEST(ImageIo, FilmBuffersRoundTrip) {
   const std::string rgb = (dir / "rgb.exr").string();
   WriteRgbExr(rgb, 4, 2, f.beauty);
   EXPECT_THROW(ReadFilmBuffers(rgb), Error);
+}
+
+TEST(ImageIo, ExrOfAnAdaptiveRenderHasItsSampleCounts) {
+  const fs::path dir = TempDir();
+  const std::string path = (dir / "frame.exr").string();
+  Film film = TestFilm();
+  film.denoised = film.beauty;
+  for (int i = 0; i < 8; ++i)
+    film.sample_count[i] = static_cast<float>(4 + 4 * i);
+  ExrMetadata meta;
+  WriteExr(path, film, meta);
+  {
+    auto in = OIIO::ImageInput::open(path);
+    ASSERT_TRUE(in);
+    EXPECT_EQ(in->spec().channelindex("samples.Y"), -1);  // only when asked for
+  }
+  meta.sample_counts = true;
+  WriteExr(path, film, meta);
+  auto in = OIIO::ImageInput::open(path);
+  ASSERT_TRUE(in);
+  const OIIO::ImageSpec& spec = in->spec();
+  const int c = spec.channelindex("samples.Y");
+  ASSERT_GE(c, 0);
+  EXPECT_EQ(spec.channelformat(c), OIIO::TypeDesc::FLOAT);
+  // The raw beauty keeps its half channels beside it.
+  EXPECT_EQ(spec.channelformat(spec.channelindex("raw.G")), OIIO::TypeDesc::HALF);
+  EXPECT_FLOAT_EQ(spec.get_float_attribute("pianohands:meanSpp"), 18);
+  std::vector<float> n(8);
+  ASSERT_TRUE(in->read_image(0, 0, c, c + 1, OIIO::TypeDesc::FLOAT, n.data()));
+  EXPECT_EQ(n[0], 4);
+  EXPECT_EQ(n[7], 32);
+  in->close();
+  fs::remove_all(dir);
 }
 
 TEST(ImageIo, PngRoundTripAndErrors) {

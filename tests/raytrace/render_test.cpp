@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstring>
 #include <string>
+#include <vector>
 
 #include "core/error.h"
 #include "raytrace/microfacet.h"
@@ -435,6 +436,93 @@ TEST(Adaptive, FlatBackgroundStopsEarlyAndTheObjectGetsTheSamples) {
                       (Luminance(film.beauty[i]) + o.adaptive.dark_floor);
     EXPECT_LE(err, 1.0001f * o.adaptive.target_relative_error) << i;
   }
+}
+
+// The film's samples, all pixels together.
+double TotalSamples(const Film& film) {
+  double t = 0;
+  for (const float n : film.sample_count)
+    t += n;
+  return t;
+}
+
+TEST(Adaptive, ABudgetIsSpentExactlyAndTheObjectGetsMostOfIt) {
+  RenderOptions o = Small(32, 256);
+  o.path.max_depth = 8;
+  o.adaptive.enabled = true;
+  o.adaptive.min_spp = 8;
+  o.adaptive.mean_spp = 37.3f;
+  RenderStats stats;
+  const Film film = SphereOnBackground(o, &stats);
+  // Exactly the budget, rounded to a whole sample: no pass overshoots it.
+  EXPECT_EQ(TotalSamples(film), std::round(37.3 * 32 * 32));
+  EXPECT_NEAR(stats.mean_spp, 37.3, 1e-3);
+  // Each pass takes the film's total to 1.5 times what it was: 8, 12, 18, 27 a pixel, then
+  // the rest.
+  EXPECT_EQ(stats.passes, 5);
+  const auto [lo, hi] = std::minmax_element(film.sample_count.begin(), film.sample_count.end());
+  EXPECT_GE(*lo, 8);
+  EXPECT_LE(*hi, 256);
+  // The noiseless background keeps its first pass (or close: it takes a share only of what
+  // the sphere cannot), and the lit sphere takes more than the average.
+  EXPECT_LE(film.sample_count[film.Index(0, 0)], 9);
+  EXPECT_GT(film.sample_count[film.Index(16, 16)], 1.5 * 37.3);
+  // And the same bytes at any thread count.
+  o.threads = 1;
+  const Film one = SphereOnBackground(o, nullptr);
+  EXPECT_EQ(std::memcmp(one.sample_count.data(), film.sample_count.data(),
+                        film.sample_count.size() * sizeof(float)),
+            0);
+  EXPECT_EQ(std::memcmp(one.beauty.data(), film.beauty.data(), film.beauty.size() * sizeof(Color)),
+            0);
+}
+
+TEST(Adaptive, ABudgetGoesToPixelsInProportionToTheirPerSampleError) {
+  // An error estimate of a standard error's form, c / √n, with c twice as large on the left
+  // half: the sum of c² / n over the film is least for its total when n ∝ c, so the left
+  // half should end with twice the samples of the right (the 3×3 smoothing of the estimate
+  // blurs the columns beside the middle). The threshold rule, which makes the errors equal,
+  // would give it four times as many (n ∝ c²).
+  RenderOptions o = Small(32, 1024);
+  o.path.max_depth = 2;
+  o.adaptive.enabled = true;
+  o.adaptive.min_spp = 4;
+  o.adaptive.mean_spp = 48;
+  o.adaptive_errors = [](const Film& f) {
+    std::vector<float> e(f.beauty.size());
+    for (int y = 0; y < f.height; ++y) {
+      for (int x = 0; x < f.width; ++x) {
+        const size_t i = f.Index(x, y);
+        e[i] = (x < f.width / 2 ? 0.2f : 0.1f) / std::sqrt(f.sample_count[i]);
+      }
+    }
+    return e;
+  };
+  const Film film = SphereOnBackground(o, nullptr);
+  EXPECT_EQ(TotalSamples(film), 48.0 * 32 * 32);
+  // Columns 0..13 and 18..31, away from the middle.
+  double left = 0, right = 0;
+  for (int y = 0; y < 32; ++y) {
+    for (int x = 0; x < 14; ++x)
+      left += film.sample_count[film.Index(x, y)];
+    for (int x = 18; x < 32; ++x)
+      right += film.sample_count[film.Index(x, y)];
+  }
+  EXPECT_NEAR(left / right, 2.0, 0.02);
+}
+
+TEST(Adaptive, ABudgetOutsideMinAndMaxIsAnError) {
+  Scene scene;
+  scene.Commit();
+  RenderOptions o = Small(4, 64);
+  o.adaptive.enabled = true;
+  o.adaptive.min_spp = 8;
+  for (const float budget : {4.0f, 65.0f, -1.0f}) {
+    o.adaptive.mean_spp = budget;
+    EXPECT_THROW(Render(scene, Camera(LookingAtOrigin(1, 40), 4, 4), o), Error) << budget;
+  }
+  o.adaptive.mean_spp = 64;  // the most: every pixel at spp
+  EXPECT_EQ(TotalSamples(Render(scene, Camera(LookingAtOrigin(1, 40), 4, 4), o)), 64.0 * 16);
 }
 
 // A white plane under a uniform sky seen from above, size × size pixels at spp: every pixel
