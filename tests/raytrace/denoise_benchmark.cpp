@@ -206,6 +206,30 @@ DenoiseOptions Tuned() {
   return d;
 }
 
+// The à-trous passes and the regression guided by them, each run on the two half buffers
+// alone as Denoise does and the two outputs averaged (the stages before the blend).
+struct HalfStages {
+  std::vector<Color> atrous, regression;
+};
+HalfStages StagesOnHalves(const Film& film, const std::vector<denoise::Guide>& guide,
+                          const DenoiseOptions& o, int threads) {
+  HalfStages out{std::vector<Color>(film.beauty.size(), Color(0)),
+                 std::vector<Color>(film.beauty.size(), Color(0))};
+  for (const auto* half : {&film.beauty_even, &film.beauty_odd}) {
+    // A half has half the samples: twice the variance of the beauty's mean.
+    denoise::Demodulated d = denoise::Demodulate(guide, *half, film.variance, 2);
+    denoise::ClampFireflies(film, guide, o.firefly_sigma, threads, &d);
+    const auto clamped = d.c;
+    denoise::AtrousFilter(film, guide, o, threads, &d);
+    const auto r = denoise::RegressionFilter(film, guide, clamped, d, o, threads);
+    for (size_t i = 0; i < out.atrous.size(); ++i) {
+      out.atrous[i] += 0.5f * d.c[i] * guide[i].demod;
+      out.regression[i] += 0.5f * r[i] * guide[i].demod;
+    }
+  }
+  return out;
+}
+
 // The stages of the denoiser one by one on `film` (PH_STAGES set): à-trous on the full
 // beauty, à-trous and regression on each half (averaged), and the per-pixel oracle of the two.
 void Stages(const Film& film, const std::vector<Color>& ref, const Setup& s) {
@@ -230,18 +254,8 @@ void Stages(const Film& film, const std::vector<Color>& ref, const Setup& s) {
   DenoiseOptions full = o;
   full.regression = false;
   Report("  stage: a-trous on the full beauty", Denoise(film, full), ref, s, 0, 0);
-  std::vector<Color> at(film.beauty.size(), Color(0)), re(at), oracle(at);
-  for (const auto* half : {&film.beauty_even, &film.beauty_odd}) {
-    denoise::Demodulated d = denoise::Demodulate(guide, *half, film.variance, 2);
-    denoise::ClampFireflies(film, guide, o.firefly_sigma, 2, &d);
-    const auto clamped = d.c;
-    denoise::AtrousFilter(film, guide, o, 2, &d);
-    const auto r = denoise::RegressionFilter(film, guide, clamped, d, o, 2);
-    for (size_t i = 0; i < at.size(); ++i) {
-      at[i] += 0.5f * d.c[i] * guide[i].demod;
-      re[i] += 0.5f * r[i] * guide[i].demod;
-    }
-  }
+  const auto [at, re] = StagesOnHalves(film, guide, o, 2);
+  std::vector<Color> oracle(at.size());
   for (size_t i = 0; i < at.size(); ++i) {
     const Color da = at[i] - ref[i], dr = re[i] - ref[i];
     oracle[i] = Dot(da, da) < Dot(dr, dr) ? at[i] : re[i];
@@ -421,18 +435,7 @@ int DenoiseFilm(const std::string& path, const std::string& out) {
     full.regression = false;
     WriteRgbExr(stem + "_atrous_full.exr", film.width, film.height, Denoise(film, full));
     const auto guide = denoise::MakeGuides(film);
-    std::vector<Color> at(film.beauty.size(), Color(0)), re(at);
-    for (const auto* half : {&film.beauty_even, &film.beauty_odd}) {
-      denoise::Demodulated d = denoise::Demodulate(guide, *half, film.variance, 2);
-      denoise::ClampFireflies(film, guide, o.firefly_sigma, 1, &d);
-      const auto clamped = d.c;
-      denoise::AtrousFilter(film, guide, o, 1, &d);
-      const auto r = denoise::RegressionFilter(film, guide, clamped, d, o, 1);
-      for (size_t i = 0; i < at.size(); ++i) {
-        at[i] += 0.5f * d.c[i] * guide[i].demod;
-        re[i] += 0.5f * r[i] * guide[i].demod;
-      }
-    }
+    const auto [at, re] = StagesOnHalves(film, guide, o, 1);
     {
       // The regression on the whole beauty, guided by its à-trous output.
       denoise::Demodulated d = denoise::Demodulate(guide, film.beauty, film.variance, 1);
