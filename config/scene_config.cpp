@@ -586,7 +586,7 @@ RenderPresets DefaultRenderPresets() {
   film.shutter_deg = 180;
   film.shutter_steps = 5;
   // The film's frame with its samples where the denoised frame is still wrong: 61 a pixel on
-  // average from 16 (at most 1024), in about the time of 64 everywhere (raytrace/render.h).
+  // average from 16 (at most 1024); see config/render/presets.toml for what it costs and gives.
   RenderPreset film_adaptive = film;
   film_adaptive.spp = 1024;
   film_adaptive.adaptive.enabled = true;
