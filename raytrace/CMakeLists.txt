@@ -30,3 +30,6 @@ target_link_libraries(ph_raytrace PUBLIC ph_core
                       PRIVATE embree PkgConfig::OIIO OpenEXR::OpenEXR PkgConfig::OCIO
                               Threads::Threads)
 ph_target_defaults(ph_raytrace)
+# sqrt and friends need not set errno: without this every std::sqrt is the instruction plus a
+# compare and a branch to the libm call for negative arguments. Results are the same bits.
+target_compile_options(ph_raytrace PRIVATE -fno-math-errno)

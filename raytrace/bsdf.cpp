@@ -1,6 +1,8 @@
 // The per-hit Bsdf: world ↔ shading frame, and the geometric-normal test against light leaks.
 #include "raytrace/bsdf.h"
 
+#include <type_traits>
+
 namespace ph::raytrace {
 namespace {
 
@@ -47,7 +49,15 @@ Color Bsdf::EvalPdf(const Outgoing& wo, const Vec3& wi, float* pdf) const {
     *pdf = std::visit([&](const auto& l) { return l.Pdf(lo, li); }, lobe_);
     return {};
   }
-  return std::visit([&](const auto& l) { return LobeEvalPdf(l, lo, li, pdf); }, lobe_);
+  return std::visit(
+      [&](const auto& l) {
+        if constexpr (std::is_same_v<std::decay_t<decltype(l)>, CoatedLobe>) {
+          return l.EvalPdf(lo, li, wo.coat, pdf);
+        } else {
+          return LobeEvalPdf(l, lo, li, pdf);
+        }
+      },
+      lobe_);
 }
 
 float Bsdf::Pdf(const Vec3& wo, const Vec3& wi) const {
@@ -63,7 +73,15 @@ std::optional<BsdfSample> Bsdf::Sample(const Vec3& wo, float uc, Vec2 u) const {
 std::optional<BsdfSample> Bsdf::Sample(const Outgoing& wo, float uc, Vec2 u) const {
   const Vec3& lo = wo.local;
   if (lo.z == 0) return std::nullopt;
-  auto s = std::visit([&](const auto& l) { return l.Sample(lo, uc, u); }, lobe_);
+  auto s = std::visit(
+      [&](const auto& l) {
+        if constexpr (std::is_same_v<std::decay_t<decltype(l)>, CoatedLobe>) {
+          return l.Sample(lo, uc, u, wo.coat);
+        } else {
+          return l.Sample(lo, uc, u);
+        }
+      },
+      lobe_);
   if (!s || s->pdf == 0 || IsBlack(s->f) || s->wi.z == 0) return std::nullopt;
   const Vec3 lw = s->wi;
   s->wi = frame_.ToWorld(lw);

@@ -3,6 +3,7 @@
 // is paired with Eval and Pdf (tested by χ² in tests/raytrace/bsdf_test.cpp).
 #pragma once
 
+#include <bit>
 #include <cstdint>
 #include <optional>
 #include <variant>
@@ -80,11 +81,22 @@ struct CoatedLobe {
   float eta;
   Color base;
   float fbar_internal;  // from InternalFresnelAverage(eta), computed when the material is built
+  // What EvalPdf and Sample compute of wo alone: the coat's Fresnel reflectance F(θo), the
+  // probability of sampling the coat, and Λ(wo) (0 for a smooth coat, which never uses it).
+  // A path vertex's light samples and BSDF sample share them (Bsdf::Prepare).
+  struct Outgoing {
+    float fo, ps, lambda_o;
+  };
+  Outgoing Prepare(const Vec3& wo) const;
   Color Eval(const Vec3& wo, const Vec3& wi) const;
   float Pdf(const Vec3& wo, const Vec3& wi) const;
   // Eval and Pdf at once, sharing the Fresnel terms, D and Λ(wo): the same numbers, cheaper.
   Color EvalPdf(const Vec3& wo, const Vec3& wi, float* pdf) const;
   std::optional<BsdfSample> Sample(const Vec3& wo, float uc, Vec2 u) const;
+  // The same with Prepare(wo) given: the same numbers.
+  Color EvalPdf(const Vec3& wo, const Vec3& wi, const Outgoing& prepared, float* pdf) const;
+  std::optional<BsdfSample> Sample(const Vec3& wo, float uc, Vec2 u,
+                                   const Outgoing& prepared) const;
 
  private:
   float SpecularProbability(float cos_o) const;
@@ -113,11 +125,18 @@ class Bsdf {
   // wo with what every call at a path vertex computes of it, its shading-frame coordinates and
   // its side of ng, so that the vertex's light samples and its BSDF sample share them. The
   // overloads taking it give the same numbers as those taking wo.
+  // A clear coat's terms of wo are computed here once too (about 110 instructions each time
+  // the coat is evaluated or sampled at the vertex).
   struct Outgoing {
     Vec3 local;
     float dot_ng;
+    CoatedLobe::Outgoing coat{};  // set when the lobe is a CoatedLobe
   };
-  Outgoing Prepare(const Vec3& wo) const { return {frame_.ToLocal(wo), Dot(wo, ng_)}; }
+  Outgoing Prepare(const Vec3& wo) const {
+    Outgoing out{frame_.ToLocal(wo), Dot(wo, ng_)};
+    if (const auto* coat = std::get_if<CoatedLobe>(&lobe_)) out.coat = coat->Prepare(out.local);
+    return out;
+  }
   Color EvalPdf(const Outgoing& wo, const Vec3& wi, float* pdf) const;
   std::optional<BsdfSample> Sample(const Outgoing& wo, float uc, Vec2 u) const;
   // True when every lobe is a delta: light sampling cannot help.
@@ -153,16 +172,16 @@ inline SinCos SinCosTurns(float turns) {
   const float t = 4 * turns;
   const int q = static_cast<int>(t + (t >= 0 ? 0.5f : -0.5f));
   const SinCos r = SinCosQuarterPi((t - static_cast<float>(q)) * (kPi / 2));
-  switch (q & 3) {
-    case 0:
-      return r;
-    case 1:
-      return {r.c, -r.s};
-    case 2:
-      return {-r.s, -r.c};
-    default:
-      return {-r.c, r.s};
-  }
+  // Turned by q quarter turns without a branch (a switch on q & 3 mispredicted 4 times in 5
+  // under callgrind's branch simulation on the benchmark scene): odd q swaps sin and cos, and
+  // the sign bits flip as (s, c), (c, −s), (−s, −c), (−c, s) for q & 3 = 0..3. The same bits
+  // as the switch: the swaps and negations are exact.
+  const uint32_t odd = 0u - static_cast<uint32_t>(q & 1);
+  const uint32_t s_bits = std::bit_cast<uint32_t>(r.s), c_bits = std::bit_cast<uint32_t>(r.c);
+  const uint32_t sin_sign = static_cast<uint32_t>((q >> 1) & 1) << 31;
+  const uint32_t cos_sign = static_cast<uint32_t>(((q + 1) >> 1) & 1) << 31;
+  return {std::bit_cast<float>(((s_bits & ~odd) | (c_bits & odd)) ^ sin_sign),
+          std::bit_cast<float>(((c_bits & ~odd) | (s_bits & odd)) ^ cos_sign)};
 }
 
 // Uniform and cosine-weighted warps of [0, 1)² with their pdfs.

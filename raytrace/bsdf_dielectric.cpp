@@ -151,13 +151,26 @@ float CoatedLobe::Pdf(const Vec3& wo_in, const Vec3& wi_in) const {
   return pdf;
 }
 
+CoatedLobe::Outgoing CoatedLobe::Prepare(const Vec3& wo_in) const {
+  const Vec3 wo(wo_in.x, wo_in.y, std::abs(wo_in.z));
+  // F(θo) and the coat's sampling probability as SpecularProbability computes them.
+  const float fo = FrDielectric(wo.z, eta);
+  const float ps = std::clamp(fo / (fo + (1 - fo) * Luminance(base) + 1e-6f), 0.1f, 0.9f);
+  return {fo, ps, distrib.EffectivelySmooth() ? 0.0f : distrib.Lambda(wo)};
+}
+
 Color CoatedLobe::EvalPdf(const Vec3& wo_in, const Vec3& wi_in, float* pdf_out) const {
+  return EvalPdf(wo_in, wi_in, Prepare(wo_in), pdf_out);
+}
+
+Color CoatedLobe::EvalPdf(const Vec3& wo_in, const Vec3& wi_in, const Outgoing& prepared,
+                          float* pdf_out) const {
   *pdf_out = 0;
   if (!SameHemisphere(wo_in, wi_in)) return {};
   // The terms of Eval and Pdf above, each computed once, in the same order of operations.
   const Vec3 wo(wo_in.x, wo_in.y, std::abs(wo_in.z)), wi(wi_in.x, wi_in.y, std::abs(wi_in.z));
-  const float fo = FrDielectric(wo.z, eta), fi = FrDielectric(wi.z, eta);
-  const float ps = std::clamp(fo / (fo + (1 - fo) * Luminance(base) + 1e-6f), 0.1f, 0.9f);
+  const float fo = prepared.fo, fi = FrDielectric(wi.z, eta);
+  const float ps = prepared.ps;
   Color f = (1 - fo) * (1 - fi) / (kPi * eta * eta) * base / (Color(1) - base * fbar_internal);
   float pdf = (1 - ps) * CosineHemispherePdf(wi.z);
   if (!distrib.EffectivelySmooth()) {
@@ -165,7 +178,7 @@ Color CoatedLobe::EvalPdf(const Vec3& wo_in, const Vec3& wi_in, float* pdf_out) 
     if (LengthSquared(wm) > 0) {
       wm = Normalize(wm);
       const float d = distrib.D(wm);
-      const float lambda_o = distrib.Lambda(wo), lambda_i = distrib.Lambda(wi);
+      const float lambda_o = prepared.lambda_o, lambda_i = distrib.Lambda(wi);
       const float fr = FrDielectric(Dot(wo, wm), eta);
       const float g = 1 / (1 + lambda_o + lambda_i);
       f += Color(d * g * fr / (4 * wo.z * wi.z));
@@ -179,15 +192,20 @@ Color CoatedLobe::EvalPdf(const Vec3& wo_in, const Vec3& wi_in, float* pdf_out) 
 }
 
 std::optional<BsdfSample> CoatedLobe::Sample(const Vec3& wo_in, float uc, Vec2 u) const {
+  return Sample(wo_in, uc, u, Prepare(wo_in));
+}
+
+std::optional<BsdfSample> CoatedLobe::Sample(const Vec3& wo_in, float uc, Vec2 u,
+                                             const Outgoing& prepared) const {
   if (wo_in.z == 0) return std::nullopt;
   const float side = wo_in.z < 0 ? -1.0f : 1.0f;
   const Vec3 wo(wo_in.x, wo_in.y, std::abs(wo_in.z));
-  const float ps = SpecularProbability(wo.z);
+  const float ps = prepared.ps;  // SpecularProbability(wo.z)
   Vec3 wi;
   if (uc < ps) {
     if (distrib.EffectivelySmooth()) {
       // The delta lobe of a smooth coat: its probability is the discrete ps.
-      const float fr = FrDielectric(wo.z, eta);
+      const float fr = prepared.fo;
       return BsdfSample{Color(fr / wo.z), Vec3(-wo.x, -wo.y, wo_in.z), ps, kReflection | kSpecular};
     }
     wi = Reflect(wo, distrib.SampleWm(wo, u));
@@ -197,7 +215,7 @@ std::optional<BsdfSample> CoatedLobe::Sample(const Vec3& wo_in, float uc, Vec2 u
   }
   wi.z *= side;
   float pdf;
-  const Color f = EvalPdf(wo_in, wi, &pdf);
+  const Color f = EvalPdf(wo_in, wi, prepared, &pdf);
   if (pdf == 0) return std::nullopt;
   const bool glossy = uc < ps;
   return BsdfSample{f, wi, pdf, static_cast<uint8_t>(kReflection | (glossy ? kGlossy : kDiffuse))};

@@ -20,6 +20,10 @@ class Distribution1D {
     // The last bin i with cdf[i] <= u: from the guide entry, step forward past bins ending
     // at or before u. One entry back, in case u * n rounded up to the next cutpoint.
     int i = guide_[std::clamp(static_cast<int>(u * n) - 1, 0, n - 1)];
+    // The first step without a branch (i + 1 <= n always indexes the CDF): whether the guide
+    // entry is the bin or one before it is a coin toss, and the loop's exit mispredicted about
+    // once per environment sample under callgrind's branch simulation. The same bin.
+    i += (i < n - 1) & (cdf_[i + 1] <= u);
     while (i < n - 1 && cdf_[i + 1] <= u)
       ++i;
     if (bin) *bin = i;

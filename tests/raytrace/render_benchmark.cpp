@@ -122,9 +122,11 @@ BENCHMARK(BM_RendererVsRawAvx2)->Args({512, 64, 0})->Iterations(1)->Unit(benchma
 BENCHMARK(BM_RendererVsRawDefaultIsa)->Args({256, 16, 0})->Iterations(1)->Unit(benchmark::kSecond);
 BENCHMARK(BM_RendererVsRawAvx2)->Args({256, 16, 0})->Iterations(1)->Unit(benchmark::kSecond);
 
-// One thread, no raw run: the renderer alone, small enough to run under callgrind
-// (`valgrind --tool=callgrind --toggle-collect='ph::raytrace::Render*'`), where the
-// instructions per ray are the steady figure on a loaded machine.
+// One thread, no raw run: the renderer alone, small enough to run under callgrind, where the
+// instructions per ray are the steady figure on a loaded machine. Collect everything and read
+// Render's inclusive count (`callgrind_annotate --inclusive=yes`): --toggle-collect=
+// 'ph::raytrace::Render*' also matches Render's worker lambda, whose entry toggles collection
+// off again (it counted 455k instructions of the render's 687M).
 void BM_RendererOnly(benchmark::State& state) {
   Scene scene;
   BuildBenchmarkScene(&scene, {});
