@@ -164,6 +164,15 @@ double HandClearance::Floor(double x, double z, double r, const PlayedKeys& play
   return floor;
 }
 
+double HandClearance::KnuckleRadius(int finger, int k) const {
+  // The digit's capsules are 3 (finger − 1) + segment; knuckle k > 0 joins segments k − 1 and k,
+  // knuckle 0 is the head of segment 0.
+  const ClearanceCapsule& after = capsules_[3 * (finger - 1) + k];
+  if (k == 0) return after.head_radius_m;
+  const ClearanceCapsule& before = capsules_[3 * (finger - 1) + k - 1];
+  return std::max(before.tail_radius_m, after.head_radius_m);
+}
+
 unsigned HandClearance::Fingers(ClearancePart part) {
   const int index = static_cast<int>(part);
   return index < kNumFingers ? 1u << index : (1u << kNumFingers) - 1;

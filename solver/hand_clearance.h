@@ -121,13 +121,19 @@ class HandClearance {
              double target_tolerance_m, JointVector* q, int* iterations = nullptr,
              const Allowance* allowance = nullptr, std::uint32_t* stuck = nullptr) const;
 
- private:
-  // The highest point over (x, z) a sphere of radius r must keep its centre at (m), or −inf;
-  // keys whose played bits meet `fingers` do not count.
+  // The highest point over (x, z) a sphere of radius r must keep its centre at (m), or −inf:
+  // each key within r horizontally, its rest top plus √(r² − h²); keys whose played bits meet
+  // `fingers` (bit f for finger f + 1) do not count.
   double Floor(double x, double z, double r, const PlayedKeys& played, unsigned fingers) const;
-  // Its slope (∂/∂x, ∂/∂z, dimensionless) for the capsules of `part`, 0 where it is flat or −inf.
+  // Its slope (∂/∂x, ∂/∂z, dimensionless, at most 1 in norm) for the capsules of `part`, 0 where
+  // it is flat or −inf.
   Eigen::Vector2d FloorSlope(double x, double z, double r, const PlayedKeys& played,
                              ClearancePart part) const;
+  // The skin's radius around knuckle k (KnuckleJoint) of finger 1..5, m: the larger of the two
+  // capsules that meet there.
+  double KnuckleRadius(int finger, int k) const;
+
+ private:
   // The played bits a capsule of `part` may enter (its digit's; the palm's and wrist's any).
   static unsigned Fingers(ClearancePart part);
 

@@ -26,13 +26,18 @@
 // A height bound (y_KF_min) is an inequality with an active set: each iteration its pad joins
 // the constrained points while it is below the bound (or within tolerance_m above it), with the
 // x and z rows of its Jacobian and residual zeroed, so only the y row, target y = bound, acts.
-// An inactive bound adds no row and leaves the step exactly as without it.
+// An inactive bound adds no row and leaves the step exactly as without it. A knuckle's height
+// floor (knuckle_floor, n · p ≥ c) is the same inequality on a joint centre of a finger, its row
+// n · J: its rows share the arm's columns and the finger's own four with the finger's pad.
 #include "solver/ik.h"
 
 #include <Eigen/Cholesky>
+#include <Eigen/Geometry>
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <sstream>
 
@@ -41,7 +46,37 @@
 namespace ph::solver {
 namespace {
 
-using GramMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxRows, kMaxRows>;
+using GramMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kIkMaxRows, kIkMaxRows>;
+
+// Where constrained point `point` (IkWorkspace::points) is, m in K: a pad or the wrist, or a
+// knuckle's joint centre.
+const Eigen::Vector3d& PointK(const ArmData& data, int point) {
+  if (point < kNumPoints) return data.p_KP[point];
+  const int knuckle = point - kNumPoints;
+  return data.p_KJ[KnuckleJoint(knuckle / kKnucklesPerFinger + 1, knuckle % kKnucklesPerFinger)];
+}
+
+// The joints that move constrained point `point`: a knuckle's joint centre moves with the
+// joints before it on its finger's chain (its own joint turns about it).
+std::uint32_t PointChain(const ArmModel& model, int point) {
+  if (point < kNumPoints) return model.point(point).chain;
+  const int knuckle = point - kNumPoints;
+  const int finger = knuckle / kKnucklesPerFinger;
+  const int joint = KnuckleJoint(finger + 1, knuckle % kKnucklesPerFinger);
+  return model.point(finger).chain & ((std::uint32_t{1} << joint) - 1);
+}
+
+// The stacked Jacobian of the constrained points (rows 3i..3i+2 for points[i]), m/rad.
+void StackJacobian(const ArmModel& model, int count, IkWorkspace* ws) {
+  ws->J.setZero(3 * count, kNumJoints);
+  for (int i = 0; i < count; ++i) {
+    const Eigen::Vector3d& p = PointK(ws->data, ws->points[i]);
+    for (std::uint32_t bits = PointChain(model, ws->points[i]); bits != 0; bits &= bits - 1) {
+      const int j = std::countr_zero(bits);
+      ws->J.block<3, 1>(3 * i, j) = ws->data.axis_K[j].cross(p - ws->data.p_KJ[j]);
+    }
+  }
+}
 
 // D's diagonal and whether the step pulls toward q_b.
 JointVector MethodDiagonal(const ArmModel& model, IkMethod method, bool* prior) {
@@ -54,8 +89,10 @@ double Residual(int count, IkWorkspace* ws) {
   ws->e.resize(3 * count);
   double worst = 0.0;
   for (int i = 0; i < count; ++i) {
-    Eigen::Vector3d d = ws->targets[i] - ws->data.p_KP[ws->points[i]];
-    if (ws->height_only[i]) d.x() = d.z() = 0.0;
+    const Eigen::Vector3d& p = PointK(ws->data, ws->points[i]);
+    Eigen::Vector3d d = ws->targets[i] - p;
+    if (ws->height_only[i])
+      d = Eigen::Vector3d(0.0, ws->targets[i].y() - ws->normal[i].dot(p), 0.0);
     ws->e.segment<3>(3 * i) = d;
     worst = std::max(worst, d.norm());
   }
@@ -63,17 +100,19 @@ double Residual(int count, IkWorkspace* ws) {
 }
 
 // The stacked Jacobian is sparse in a known way: the seven arm columns are shared by every
-// point, and each finger's four columns belong to its pad alone (zero elsewhere). The
-// products below use that; they equal the dense ones.
+// point, and each finger's four columns belong to its pad and knuckles alone (zero elsewhere).
+// The products below use that; they equal the dense ones.
 constexpr int kArmJoints = kWristDeviation + 1;
 
 int OwnColumn(int point) {
-  return point < kNumFingers ? FingerFirstJoint(point + 1) : -1;
+  if (point < kNumFingers) return FingerFirstJoint(point + 1);
+  if (point < kNumPoints) return -1;
+  return FingerFirstJoint((point - kNumPoints) / kKnucklesPerFinger + 1);
 }
 
 // J v.
-StackedVector TimesJ(const IkWorkspace& ws, int count, const JointVector& v) {
-  StackedVector out = ws.J.leftCols<kArmJoints>().lazyProduct(v.head<kArmJoints>());
+IkVector TimesJ(const IkWorkspace& ws, int count, const JointVector& v) {
+  IkVector out = ws.J.leftCols<kArmJoints>().lazyProduct(v.head<kArmJoints>());
   for (int i = 0; i < count; ++i) {
     const int c = OwnColumn(ws.points[i]);
     if (c >= 0) out.segment<3>(3 * i).noalias() += ws.J.block<3, 4>(3 * i, c) * v.segment<4>(c);
@@ -82,7 +121,7 @@ StackedVector TimesJ(const IkWorkspace& ws, int count, const JointVector& v) {
 }
 
 // Jᵀ y.
-JointVector TimesJt(const IkWorkspace& ws, int count, const StackedVector& y) {
+JointVector TimesJt(const IkWorkspace& ws, int count, const IkVector& y) {
   JointVector out = JointVector::Zero();
   out.head<kArmJoints>().noalias() = ws.J.leftCols<kArmJoints>().transpose().lazyProduct(y);
   for (int i = 0; i < count; ++i) {
@@ -106,12 +145,18 @@ void Gram(const IkWorkspace& ws, int count, const JointVector& D, GramMatrix* G)
       if (b != a) G->block<3, 3>(3 * b, 3 * a) = block.transpose();
     }
   }
-  for (int i = 0; i < count; ++i) {
-    const int c = OwnColumn(ws.points[i]);
+  // A finger's own columns: its pad's and its knuckles' rows share them.
+  for (int a = 0; a < count; ++a) {
+    const int c = OwnColumn(ws.points[a]);
     if (c < 0) continue;
-    const Eigen::Matrix<double, 3, 4> block = ws.J.block<3, 4>(3 * i, c);
-    G->block<3, 3>(3 * i, 3 * i).noalias() +=
-        (block * D.segment<4>(c).asDiagonal()) * block.transpose();
+    const Eigen::Matrix<double, 3, 4> JD_a =
+        ws.J.block<3, 4>(3 * a, c) * D.segment<4>(c).asDiagonal();
+    for (int b = 0; b <= a; ++b) {
+      if (OwnColumn(ws.points[b]) != c) continue;
+      const Eigen::Matrix3d block = JD_a * ws.J.block<3, 4>(3 * b, c).transpose();
+      G->block<3, 3>(3 * a, 3 * b) += block;
+      if (b != a) G->block<3, 3>(3 * b, 3 * a) += block.transpose();
+    }
   }
 }
 
@@ -140,7 +185,7 @@ JointVector LimitedStep(const ArmModel& model, const JointVector& q, const Joint
     // (seen with method B on K. 545). Nothing is left to move the points: the step is the pull
     // and the clamping alone.
     if (rows > 0 && G.trace() > 0.0) {
-      const StackedVector rhs = ws->e - TimesJ(*ws, count, dq);
+      const IkVector rhs = ws->e - TimesJ(*ws, count, dq);
       // Damped least squares keeps G positive definite at singular poses. The damping fades
       // with the residual (Levenberg–Marquardt style): damping lets the null-space pull of
       // C/D leak into the constraints by lambda² G⁻¹ J d, which must vanish at convergence.
@@ -154,7 +199,7 @@ JointVector LimitedStep(const ArmModel& model, const JointVector& q, const Joint
         lambda2 *= 1e3;
         llt.compute(G);
       }
-      const StackedVector y = llt.solve(rhs);
+      const IkVector y = llt.solve(rhs);
       dq += D.cwiseProduct(TimesJt(*ws, count, y));
     }
     bool clamped = false;
@@ -206,10 +251,10 @@ void CheckTarget(const ArmModel& model, const Eigen::Vector3d& p, int finger) {
   }
 }
 
-void CheckHeight(const ArmModel& model, double y, int finger) {
+void CheckHeight(const ArmModel& model, double y, int finger, const char* what = "") {
   if (!(std::abs(y - model.p_KS().y()) <= 2.0 * model.reach_m())) {
     std::ostringstream message;
-    message << "IK height bound for finger " << finger << " at y = " << y
+    message << "IK height bound for finger " << finger << what << " at y = " << y
             << " m in K is not a usable height (the arm reaches " << model.reach_m()
             << " m from its shoulder); check the keyboard layout";
     throw Error(message.str());
@@ -226,15 +271,34 @@ int ActivateHeightBounds(const KeyPoseTargets& targets, int fixed, double tolera
     if (p.y() >= *targets.y_KF_min[f] + tolerance_m) continue;
     ws->points[count] = f;
     ws->height_only[count] = true;
+    ws->normal[count] = Eigen::Vector3d::UnitY();
     ws->targets[count++] = Eigen::Vector3d(p.x(), *targets.y_KF_min[f], p.z());
+  }
+  for (int f = 0; f < kNumFingers; ++f) {
+    for (int k = 0; k < kKnucklesPerFinger; ++k) {
+      const std::optional<HalfSpace>& bound = targets.knuckle_floor[f][k];
+      if (!bound) continue;
+      const int point = kNumPoints + kKnucklesPerFinger * f + k;
+      const Eigen::Vector3d& p = PointK(ws->data, point);
+      if (bound->n.dot(p) >= bound->c + tolerance_m) continue;
+      ws->points[count] = point;
+      ws->height_only[count] = true;
+      ws->normal[count] = bound->n;
+      ws->targets[count++] = Eigen::Vector3d(p.x(), bound->c, p.z());
+    }
   }
   return count;
 }
 
-// Zeroes the x and z rows of the height-only points' Jacobian blocks.
+// The one row n · J of each height-only point in its y row; its x and z rows zeroed.
 void KeepHeightRows(int count, IkWorkspace* ws) {
   for (int i = 0; i < count; ++i) {
     if (!ws->height_only[i]) continue;
+    const Eigen::Vector3d& n = ws->normal[i];
+    if (n.x() != 0.0 || n.z() != 0.0 || n.y() != 1.0) {
+      ws->J.row(3 * i + 1) =
+          n.x() * ws->J.row(3 * i) + n.y() * ws->J.row(3 * i + 1) + n.z() * ws->J.row(3 * i + 2);
+    }
     ws->J.row(3 * i).setZero();
     ws->J.row(3 * i + 2).setZero();
   }
@@ -298,8 +362,23 @@ IkResult SolveKeyPose(const ArmModel& model, const KeyPoseTargets& targets, cons
     ws->targets[count++] = *targets.p_KW;
   }
   const int fixed = count;
-  for (int f = 0; f < kNumFingers; ++f)
+  for (int f = 0; f < kNumFingers; ++f) {
     if (targets.y_KF_min[f] && !targets.p_KF[f]) CheckHeight(model, *targets.y_KF_min[f], f + 1);
+    for (int k = 0; k < kKnucklesPerFinger; ++k) {
+      const std::optional<HalfSpace>& bound = targets.knuckle_floor[f][k];
+      if (!bound) continue;
+      // As a height at the shoulder: a usable plane passes within the arm's reach of it.
+      const double y =
+          bound->n.y() == 0.0
+              ? NAN
+              : (bound->c - bound->n.x() * model.p_KS().x() - bound->n.z() * model.p_KS().z()) /
+                    bound->n.y();
+      if (!bound->n.allFinite() || !(std::abs(bound->n.y()) > 0.1))
+        throw Error("IK knuckle floor for finger " + std::to_string(f + 1) +
+                    " has a normal that is not finite or too far from vertical; check the caller");
+      CheckHeight(model, y, f + 1, k == 0 ? "'s MCP" : k == 1 ? "'s PIP" : "'s DIP");
+    }
+  }
 
   bool prior = false;
   const JointVector diagonal = MethodDiagonal(model, options.method, &prior);
@@ -348,7 +427,7 @@ IkResult SolveKeyPose(const ArmModel& model, const KeyPoseTargets& targets, cons
     if (iteration >= options.max_iterations) break;
 
     // The step, limited to the box and to the trust radius.
-    ComputeStackedJacobian(model, ws->data, ws->points.data(), count, &ws->J);
+    StackJacobian(model, count, ws);
     KeepHeightRows(count, ws);
     JointVector dq =
         MethodStep(model, q, diagonal, prior, pull_scale, count, residual, options, ws);

@@ -43,14 +43,33 @@ struct IkOptions {
   int stall_iterations = 12;
 };
 
+// A finger's three knuckles whose height the IK can bound: 0 the MCP joint centre (the head of
+// its metacarpal; the thumb's CMC), 1 the PIP's, 2 the DIP's (the thumb's MCP and IP). The joint
+// frame that carries knuckle k of finger f (1..5).
+inline constexpr int kKnucklesPerFinger = 3;
+constexpr int KnuckleJoint(int finger, int k) {
+  return FingerFirstJoint(finger) + 1 + k;
+}
+
+// A linear inequality on a point p of K: n · p ≥ c (n dimensionless, c m). A height bound is
+// n = (0, 1, 0); a floor that slopes (the keys' edges within the skin's radius) tilts n.
+struct HalfSpace {
+  Eigen::Vector3d n = Eigen::Vector3d::UnitY();
+  double c = 0.0;
+};
+
 // Fingertip targets in K for any subset of fingers 1..5 (index 0..4), and optionally the wrist.
 // y_KF_min bounds a pad's height only (y in K, m, pad above the key tops): an inequality, a
 // one-row constraint active while the pad is below it, the pad's x and z left free. It is
-// ignored for a finger that also has a point target.
+// ignored for a finger that also has a point target. knuckle_floor bounds a knuckle the same
+// way (the joint centre KnuckleJoint(f + 1, k), one row n · J active while n · p < c): the
+// finger's shape, held above the keys beside the one its pad plays (key_poses.h,
+// KeyPoseOptions::finger_shape).
 struct KeyPoseTargets {
   std::array<std::optional<Eigen::Vector3d>, kNumFingers> p_KF;  // m
   std::optional<Eigen::Vector3d> p_KW;                           // m
   std::array<std::optional<double>, kNumFingers> y_KF_min;       // m
+  std::array<std::array<std::optional<HalfSpace>, kKnucklesPerFinger>, kNumFingers> knuckle_floor;
 };
 
 enum class IkStatus {
@@ -66,16 +85,25 @@ struct IkResult {
   double residual_m = 0.0;
 };
 
+// The constrained points of one solve: the pads and the wrist (0..kNumPoints − 1), then the
+// knuckles (kNumPoints + kKnucklesPerFinger f + k), three rows each.
+inline constexpr int kIkMaxPoints = kNumPoints + kKnucklesPerFinger * kNumFingers;
+inline constexpr int kIkMaxRows = 3 * kIkMaxPoints;
+using IkJacobian = Eigen::Matrix<double, Eigen::Dynamic, kNumJoints, 0, kIkMaxRows, kNumJoints>;
+using IkVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kIkMaxRows, 1>;
+
 // The scratch space of one solve; allocate once and reuse (the solve allocates nothing).
 struct IkWorkspace {
   ArmData data;
-  StackedJacobian J;
-  StackedVector e;
+  IkJacobian J;
+  IkVector e;
   // The constrained points of this iteration: the point targets, then the active height bounds
-  // (their x and z rows of J and e zeroed).
-  std::array<int, kNumPoints> points;
-  std::array<Eigen::Vector3d, kNumPoints> targets;
-  std::array<bool, kNumPoints> height_only;
+  // and knuckle floors (one row each: n · J in the y row, the x and z rows of J and e zeroed;
+  // targets[i].y() holds c).
+  std::array<int, kIkMaxPoints> points;
+  std::array<Eigen::Vector3d, kIkMaxPoints> targets;
+  std::array<bool, kIkMaxPoints> height_only;
+  std::array<Eigen::Vector3d, kIkMaxPoints> normal;
 };
 
 // Solves for q from the start pose q0 (the previous key pose in a motion; clamped into the

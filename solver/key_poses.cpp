@@ -93,6 +93,13 @@ class PoseSolver {
   // re-solve, max_clearance_passes times.
   IkResult Clear(KeyPoseTargets* targets, IkResult result, double clearance_m, double slack_m,
                  bool height_only, KeyPose* pose);
+  // KeyPoseOptions::finger_shape from `result`, which reached *targets: bounds the knuckles
+  // found below their floor (HandClearance::Floor, the keys their finger does not play in
+  // `played`, or the arch's heights, whichever is higher) and re-solves from there,
+  // finger_shape_passes times;
+  // *targets keeps the bounds of the last pass that reached its targets, and that pass's
+  // result is returned.
+  IkResult Shape(KeyPoseTargets* targets, const PlayedKeys& played, IkResult result, KeyPose* pose);
   // The free fingers out of the keys (KeyPoseOptions::hand_clearance, HandClearance::Clear)
   // from `result`, which reached `targets`; records what is left in pose->clearance_depth_m.
   void ClearHand(const KeyPoseTargets& targets, const PlayedKeys& played, IkResult* result,
@@ -217,27 +224,43 @@ KeyPose PoseSolver::Solve(const KeyFrame& frame, const JointVector& q0, Drop dro
   }
   KeyPose pose;
   pose.time_s = frame.time_s;
-  const IkResult free = Ik(targets, q0);
+  PlayedKeys played{};
+  MarkPlayed(
+      frame, [&](FingerRole role) { return Dropped(drop, role); }, &played);
+  IkResult free = Ik(targets, q0);
   pose.iterations = free.iterations;
   // The clearance active set. Pinning a pad at a point keeps it where it was, and usually
   // reaches; in a stretch that point is often out of reach, so only its height is bounded
   // next (x and z free), and when even that fails, lower (only above the key right under the
   // pad, 1 mm).
-  KeyPoseTargets pinned = targets;
-  IkResult result = Clear(&pinned, free, options_.clearance_m, options_.clearance_slack_m,
-                          /*height_only=*/false, &pose);
-  for (int lower = 0; lower < 2; ++lower) {
-    if (result.status != IkStatus::kUnreachable || free.status != IkStatus::kConverged) break;
+  KeyPoseTargets pinned;
+  const auto pin = [&]() {
     pose.pinned = 0;
     pinned = targets;
-    result =
-        Clear(&pinned, free, lower ? std::min(options_.clearance_m, 0.001) : options_.clearance_m,
-              lower ? 0.0 : options_.clearance_slack_m, /*height_only=*/true, &pose);
+    IkResult cleared = Clear(&pinned, free, options_.clearance_m, options_.clearance_slack_m,
+                             /*height_only=*/false, &pose);
+    for (int lower = 0; lower < 2; ++lower) {
+      if (cleared.status != IkStatus::kUnreachable || free.status != IkStatus::kConverged) break;
+      pose.pinned = 0;
+      pinned = targets;
+      cleared =
+          Clear(&pinned, free, lower ? std::min(options_.clearance_m, 0.001) : options_.clearance_m,
+                lower ? 0.0 : options_.clearance_slack_m, /*height_only=*/true, &pose);
+    }
+    return cleared;
+  };
+  // The playing fingers' shape first, so that the free pads are pinned around it; where the
+  // pins are then out of reach, the pose goes without it (the notes come first).
+  const KeyPoseTargets plain = targets;
+  const IkResult unshaped = free;
+  free = Shape(&targets, played, free, &pose);
+  IkResult result = pin();
+  if (result.status == IkStatus::kUnreachable && free.q != unshaped.q) {
+    targets = plain;
+    free = unshaped;
+    result = pin();
   }
   if (options_.hand_clearance && (!in_between_ || movable_ != 0)) {
-    PlayedKeys played{};
-    MarkPlayed(
-        frame, [&](FingerRole role) { return Dropped(drop, role); }, &played);
     // The pads pinned above the keys only need to stay that high: the step may move them
     // sideways (a curled finger rolls about its pad to lift its tip and knuckles).
     KeyPoseTargets kept = targets;
@@ -252,6 +275,79 @@ KeyPose PoseSolver::Solve(const KeyFrame& frame, const JointVector& q0, Drop dro
   pose.status = result.status;
   pose.residual_m = result.residual_m;
   return pose;
+}
+
+IkResult PoseSolver::Shape(KeyPoseTargets* targets_io, const PlayedKeys& played, IkResult result,
+                           KeyPose* pose) {
+  if (!options_.finger_shape || (in_between_ && !options_.finger_shape_in_between) ||
+      result.status != IkStatus::kConverged)
+    return result;
+  for (int pass = 0; pass < options_.finger_shape_passes; ++pass) {
+    ForwardKinematics(model_, result.q, &data_);
+    KeyPoseTargets bounded = *targets_io;
+    // The lift each new floor asks for (m along its normal), for the half-way retry.
+    std::array<std::array<double, kKnucklesPerFinger>, kNumFingers> lift{};
+    bool added = false;
+    bool any_target = false;
+    for (int f = 0; f < kNumFingers; ++f)
+      any_target |= bounded.p_KF[f].has_value();
+    if (!any_target) break;
+    for (int f = 0; f < kNumFingers; ++f) {
+      const bool playing = bounded.p_KF[f].has_value();
+      for (int k = 0; k < kKnucklesPerFinger; ++k) {
+        // No floor for the thumb's CMC; none for the MCP heads in an in-between frame (an arm
+        // row: it bends the striking pads' paths, Für Elise C a pressed a key falsely).
+        if (k == 0 && (f == 0 || in_between_)) continue;
+        // A free finger only at key frames: floors on the free fingers of the in-between frames
+        // took the chords' left ring finger deeper (66 → 127 frames with it in a key).
+        if (!playing && in_between_) continue;
+        const Eigen::Vector3d& p = data_.p_KJ[KnuckleJoint(f + 1, k)];
+        const double r = clearance_.KnuckleRadius(f + 1, k);
+        // Above the keys this finger does not play (every key for a free finger).
+        double floor = k == 0 ? -INFINITY
+                              : clearance_.Floor(p.x(), p.z(), r, played, 1u << f) +
+                                    options_.finger_shape_margin_m;
+        // The arch's floor, flat: where it is the higher, it is the bound.
+        double arch = -INFINITY;
+        if (k == 0 && options_.arch_mcp_height_m > 0) arch = options_.arch_mcp_height_m;
+        if (f > 0 && k == 1 && playing && options_.arch_pip_rise_m > 0)
+          arch = bounded.p_KF[f]->y() + options_.arch_pip_rise_m;
+        if (f > 0 && k == 2 && playing && options_.arch_dip_rise_m > 0)
+          arch = bounded.p_KF[f]->y() + options_.arch_dip_rise_m;
+        if (!std::isfinite(std::max(floor, arch)) || p.y() >= std::max(floor, arch) - 1e-6)
+          continue;
+        Eigen::Vector3d n = Eigen::Vector3d::UnitY();
+        if (floor > arch) {
+          // The floor's tangent plane there (HandClearance::FloorSlope): beside a key's edge the
+          // knuckle may also move away from it, in front of a black key forward.
+          const Eigen::Vector2d slope =
+              clearance_.FloorSlope(p.x(), p.z(), r, played, static_cast<ClearancePart>(f));
+          n = Eigen::Vector3d(-slope.x(), 1.0, -slope.y());
+        } else {
+          floor = arch;
+        }
+        lift[f][k] = floor - p.y();
+        bounded.knuckle_floor[f][k] = HalfSpace{n, n.dot(p) + lift[f][k]};
+        added = true;
+      }
+    }
+    if (!added) break;
+    IkResult shaped = Ik(bounded, result.q, /*restart=*/false);
+    pose->iterations += shaped.iterations;
+    if (shaped.status != IkStatus::kConverged) {
+      // Out of reach with its pad held (a finger between two black keys cannot lift its DIP
+      // over them): half way up, and the next pass tries again from there.
+      for (int f = 0; f < kNumFingers; ++f)
+        for (int k = 0; k < kKnucklesPerFinger; ++k)
+          if (lift[f][k] > 0) bounded.knuckle_floor[f][k]->c -= 0.5 * lift[f][k];
+      shaped = Ik(bounded, result.q, /*restart=*/false);
+      pose->iterations += shaped.iterations;
+      if (shaped.status != IkStatus::kConverged) break;
+    }
+    *targets_io = bounded;
+    result = shaped;
+  }
+  return result;
 }
 
 void PoseSolver::ClearHand(const KeyPoseTargets& targets, const PlayedKeys& played,

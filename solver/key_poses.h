@@ -83,6 +83,44 @@ struct KeyPoseOptions {
   // note 16.3 ms off; C b: a pose out of reach).
   bool hand_clearance = false;
   ClearanceOptions clearance;
+  // The hand's shape: each finger keeps its PIP and DIP joint centres (the thumb's MCP and IP)
+  // above the keys it does not play, by the skin's radius there (HandClearance::Floor with the
+  // clearance capsules' radii, KnuckleRadius) plus finger_shape_margin_m; over its own key it may
+  // go down with its pad. A pressing finger otherwise hooks back under its pad or slants across
+  // its key, and its knuckles, 18–20 mm wide, sink into the keys beside it (scene_frame_test); a
+  // free finger between two playing ones drops between the keys. And the hand keeps an arch
+  // (arch_*): every long finger's MCP head at least arch_mcp_height_m above the white tops, each
+  // long finger with a target its PIP arch_pip_rise_m and its DIP arch_dip_rise_m above its pad
+  // (the PIP above the DIP above the pad, the distal phalanx steep); 0 turns one off. Without the
+  // arch the knuckle floors were met by laying the finger straight along its key with the wrist
+  // dropped (the flat hand of out/s8/contact); with it they are met by curving it. These are
+  // floors of the pads' IK (KeyPoseTargets::knuckle_floor: one-row inequalities in the active
+  // set, like the free pads' height bounds; beside a key's edge tilted by the floor's slope, so
+  // that the knuckle also moves away from it), so the pads stay the task and the prior the
+  // null-space term: the knuckles found below their floor are bounded there and the pose
+  // re-solved from where it is, up to finger_shape_passes times; bounds that put the targets out
+  // of reach are retried half way up, and a pose keeps the bounds of the last pass that reached
+  // its targets. Where the free pads' pins are then out of reach, the pose is solved without the
+  // shape. In the in-between frames too (finger_shape_in_between), but without the MCP heads'
+  // floor (an arm row: it bent the striking pads' paths there, Für Elise C a pressed a key
+  // falsely) and without the free fingers' floors (they took the chords' left ring finger deeper:
+  // 66 → 127 frames). Measured (scene_frame_test, with hand_clearance, frames with skin more
+  // than 0.5 mm in an unplayed key): Für Elise 753 → 480, K. 545 439 → 295, the chords 485 → 487
+  // (the knuckle floors alone, at key frames: 562, 323, 485); at the key poses of Für Elise (the
+  // arch at key frames only) the lowest MCP head was under 35 mm above the white tops in 52 of 649
+  // (the arch out of reach with the pads held, kept half way or not at all), and no playing long
+  // finger's DIP was below its pad (27 of 1765 before the knuckle floors). Off by default, on with
+  // hand_clearance in the tests (solver_motion_library_test's _clear patterns).
+  bool finger_shape = false;
+  double finger_shape_margin_m = 0.001;
+  int finger_shape_passes = 3;
+  bool finger_shape_in_between = true;
+  // MCP 40 mm: a pianist's knuckles are 40–60 mm above the keys' fronts; DIP 10 mm above the pad
+  // is the distal phalanx about 30° from the key (its bone; the pad is 4.8 mm palmar of it), PIP
+  // 20 mm: the middle phalanx steeper still. One setting measured, not tuned.
+  double arch_mcp_height_m = 0.040;
+  double arch_dip_rise_m = 0.010;
+  double arch_pip_rise_m = 0.020;
 };
 
 struct KeyPose {

@@ -32,6 +32,9 @@ struct Piece {
   std::unique_ptr<solver::BuiltMotion> built;
   const solver::ArmModel& left() const { return *left_model; }
   const solver::ArmModel& right() const { return *right_model; }
+  // Per arm, the times of the planned key frames (and the lead-in rest frame): every other
+  // pose of the motion is an in-between one (key_poses.h).
+  std::array<std::set<double>, 2> key_times;
 };
 
 std::unique_ptr<Piece> LoadPiece(const std::string& name) {
@@ -49,8 +52,17 @@ std::unique_ptr<Piece> LoadPiece(const std::string& name) {
   solver::MotionOptions options;
   options.key_poses.ik.method = solver::IkMethod::kPrior;
   options.key_poses.hand_clearance = true;
+  options.key_poses.finger_shape = true;
   piece->built = std::make_unique<solver::BuiltMotion>(
       solver::BuildMotion(piece->performance, piece->left(), piece->right(), keyboard, options));
+  for (int s = 0; s < 2; ++s) {
+    const scores::Hand hand = s == 0 ? scores::Hand::kLeft : scores::Hand::kRight;
+    for (const solver::KeyFrame& f :
+         solver::PlanKeyFrames(piece->performance, hand, keyboard, options.key_frames))
+      piece->key_times[s].insert(f.time_s);
+    if (!piece->built->frames[s].empty())
+      piece->key_times[s].insert(piece->built->frames[s].front().time_s);
+  }
   return piece;
 }
 
@@ -246,6 +258,17 @@ int PitchOfFinger(const scores::Performance& p, scores::Hand hand, int finger, d
   return pitch;
 }
 
+// 0 when t lies between two planned key frames of arm `side` (or outside its poses), 1 when
+// either end of its interval is an in-between pose.
+int IntervalKind(const Piece& piece, int side, double t) {
+  const std::vector<double>& ts =
+      piece.built->motion.track(side == 0 ? solver::Side::kLeft : solver::Side::kRight).time_s;
+  if (!(t > ts.front()) || t >= ts.back()) return 0;
+  const size_t i = static_cast<size_t>(std::upper_bound(ts.begin(), ts.end(), t) - ts.begin()) - 1;
+  const std::set<double>& keys = piece.key_times[side];
+  return keys.count(ts[i]) && keys.count(ts[i + 1]) ? 0 : 1;
+}
+
 // Where the skin inside unplayed keys comes from, per piece: what enters (a finger playing a
 // key, a finger playing nothing, the thumb, the palm) and which key (the black neighbour of the
 // white key a finger plays, a white neighbour, another key), and how deep (frames by their
@@ -262,6 +285,13 @@ struct ContactBreakdown {
   std::array<std::array<std::set<int>, kKeys>, kCauses> frames;
   std::array<std::array<double, kKeys>, kCauses> deepest{};
   std::array<int, kBins> histogram{};
+  // Frames by the interval of the arm with the deepest vertex (IntervalKind), and deeper than
+  // 3 mm.
+  std::array<int, 2> intervals{}, deep_intervals{};
+  void AddInterval(int kind, double mm) {
+    ++intervals[kind];
+    if (mm >= 3) ++deep_intervals[kind];
+  }
   void Add(int frame, int cause, int key, double mm) {
     frames[cause][key].insert(frame);
     deepest[cause][key] = std::max(deepest[cause][key], mm);
@@ -284,7 +314,10 @@ struct ContactBreakdown {
           " [%g, %s) %d", kBinEdges[b],
           b + 1 < kBins ? std::to_string(static_cast<int>(kBinEdges[b + 1])).c_str() : "inf",
           histogram[b]);
-    std::printf("\n");
+    std::printf(
+        "\n  frames between two key frames %d (%d deeper than 3 mm), next to an in-between "
+        "pose %d (%d)\n",
+        intervals[0], deep_intervals[0], intervals[1], deep_intervals[1]);
   }
 };
 
@@ -307,6 +340,7 @@ TEST_P(FrameBuilderTest, PadsTrackTheModelAndKeysOnlyMoveWhenPlayed) {
   double worst_pad_mm = 0;
   int unplayed_sinks = 0, vertices_in_keys = 0, frames = 0;
   double deepest_mm = 0, free_deepest_mm = 0;
+  int free_deepest_frame = -1, free_deepest_side = -1, free_deepest_digit = -1;
   int deepest_bone = -1;
   std::set<int> frames_with_contact, frames_with_free_contact;
   std::map<int, int> frames_by_bone;  // the bone of each contact frame's deepest vertex
@@ -320,7 +354,7 @@ TEST_P(FrameBuilderTest, PadsTrackTheModelAndKeysOnlyMoveWhenPlayed) {
   for (double t = motion.start_s(); t <= motion.end_s(); t += 1 / kFps, ++frames) {
     builder.Build(t);
     double frame_mm = 0;
-    int frame_bone = -1;
+    int frame_bone = -1, frame_side = -1;
     for (int s = 0; s < 2; ++s) {
       const solver::Side side = s == 0 ? solver::Side::kLeft : solver::Side::kRight;
       const ArmFrame& arm = builder.arm(side);
@@ -368,6 +402,7 @@ TEST_P(FrameBuilderTest, PadsTrackTheModelAndKeysOnlyMoveWhenPlayed) {
             if (1e3 * (top - v.y) > frame_mm) {
               frame_mm = 1e3 * (top - v.y);
               frame_bone = bones[i];
+              frame_side = s;
             }
             frames_with_contact.insert(frames);
             ++vertices_in_keys;
@@ -387,7 +422,12 @@ TEST_P(FrameBuilderTest, PadsTrackTheModelAndKeysOnlyMoveWhenPlayed) {
             breakdown.Add(frames, cause, relation, 1e3 * (top - v.y));
             if (digit > 0 && FingerFree(piece->performance, hand, digit, t)) {
               frames_with_free_contact.insert(frames);
-              free_deepest_mm = std::max(free_deepest_mm, 1e3 * (top - v.y));
+              if (1e3 * (top - v.y) > free_deepest_mm) {
+                free_deepest_mm = 1e3 * (top - v.y);
+                free_deepest_frame = frames;
+                free_deepest_side = s;
+                free_deepest_digit = digit;
+              }
             }
           }
         }
@@ -395,6 +435,7 @@ TEST_P(FrameBuilderTest, PadsTrackTheModelAndKeysOnlyMoveWhenPlayed) {
     }
     if (frame_bone >= 0) {
       breakdown.AddFrame(frame_mm);
+      breakdown.AddInterval(IntervalKind(*piece, frame_side, t), frame_mm);
       contacts.emplace_back(frames, frame_mm, frame_bone);
       ++frames_by_bone[frame_bone];
       if (frame_mm > deepest_mm) {
@@ -410,6 +451,34 @@ TEST_P(FrameBuilderTest, PadsTrackTheModelAndKeysOnlyMoveWhenPlayed) {
       }
     }
   }
+  // The poses themselves: the deepest skin of each arm at each key pose's time, planned key
+  // frames and in-between poses apart (poses deeper than 0.5 mm / all).
+  {
+    std::array<int, 2> deep{}, all{};
+    for (int s = 0; s < 2; ++s) {
+      const solver::Side side = s == 0 ? solver::Side::kLeft : solver::Side::kRight;
+      for (double t : motion.track(side).time_s) {
+        builder.Build(t);
+        const ArmFrame& arm = builder.arm(side);
+        double mm = 0;
+        for (const raytrace::Vec3& v : arm.skin_positions) {
+          if (v.y > keyboard.options().black_height_m || v.z > 0.0005 || v.z < -0.16) continue;
+          for (const solver::Key& key : keyboard.keys()) {
+            if (v.x < key.front_x_min - 0.001 || v.x > key.front_x_max + 0.001) continue;
+            if (!key.ContainsTop(v.x, v.z)) continue;
+            const double top = key.top_y - builder.key_depressions()[key.pitch - 21] * key.dip_m;
+            if (v.y < top && v.y > key.bottom_y && !BeingPlayed(piece->performance, key.pitch, t))
+              mm = std::max(mm, 1e3 * (top - v.y));
+          }
+        }
+        const int kind = piece->key_times[s].count(t) ? 0 : 1;
+        ++all[kind];
+        if (mm > 0.5) ++deep[kind];
+      }
+    }
+    std::printf("  poses with skin deeper than 0.5 mm: key frames %d of %d, in-between %d of %d\n",
+                deep[0], all[0], deep[1], all[1]);
+  }
   RecordProperty("worst_pad_mm", std::to_string(worst_pad_mm));
   std::printf(
       "%s: %d frames, worst pad %.3f mm, unplayed sinks %d; skin more than 0.5 mm inside "
@@ -419,8 +488,10 @@ TEST_P(FrameBuilderTest, PadsTrackTheModelAndKeysOnlyMoveWhenPlayed) {
   std::printf("  by the bone of each frame's deepest vertex:");
   for (const auto& [bone, count] : frames_by_bone)
     std::printf(" %d: %d", bone, count);
-  std::printf("\n  fingers playing nothing then: %zu frames, deepest %.2f mm\n",
-              frames_with_free_contact.size(), free_deepest_mm);
+  std::printf(
+      "\n  fingers playing nothing then: %zu frames, deepest %.2f mm (frame %d, %s finger %d)\n",
+      frames_with_free_contact.size(), free_deepest_mm, free_deepest_frame,
+      free_deepest_side == 0 ? "left" : "right", free_deepest_digit);
   breakdown.Print();
   std::printf(
       "  the solver's capsules of fingers playing nothing: %zu frames deeper than 0.5 mm, "
@@ -441,22 +512,31 @@ TEST_P(FrameBuilderTest, PadsTrackTheModelAndKeysOnlyMoveWhenPlayed) {
   // clearance capsules (solver/hand_clearance.h) of the fingers without a target out of every
   // key, at the key frames and (fingers free at both ends) the in-between frames, and at key
   // frames moves each playing finger about its held pad and then the whole arm with every pad
-  // held. Not reached (the breakdown above says where). Measured, most of it is a pressing
-  // finger whose pad sits on its key's centre line (within 0.2 mm) and at its pressed top
-  // (within 0.1 mm), but whose middle phalanx and DIP knuckle lie 8–14 mm below the pad: the
-  // finger hooks back under its pad (the PIP 10–25 mm beyond the pad, the distal phalanx
-  // pointing at the player) and slants across the key (PIP 9–25 mm to the side: a chord's
-  // middle finger abducted 15°, a stretched little finger at its 90° MCP limit), so that the
-  // knuckle, 18–20 mm wide, is below the neighbours' tops. The deepest before the whole-arm
-  // step (Für Elise 9.53 s and 39.53 s, right middle finger on C5, 16.5 mm in D5) was a hand
-  // collapsed to 10 mm above the keys. The pads' IK has no term for the finger's shape, and
-  // the in-between poses (most of the frames) are not re-shaped. Free fingers: the left hand
-  // stretched from E2 to E3 in Für Elise (frames 281 and 1181) drops the middle and ring knuckles
-  // into G2..A#2. The bounds below are what is reached, to keep it from getting worse.
+  // held. Not reached (the breakdown above says where). Most of it was a pressing finger whose pad
+  // sits on its key's centre line and at its pressed top, but whose middle phalanx and DIP
+  // knuckle lay 8–14 mm below the pad: hooked back under its pad, slanted across its key, so that
+  // the knuckle, 18–20 mm wide, was below the neighbours' tops. The hand now keeps a shape in the
+  // pads' IK (KeyPoseOptions::finger_shape, knuckle floors): every finger's PIP and DIP above the
+  // keys it does not play by the skin's radius, and an arch (MCP heads 40 mm above the white
+  // tops, a playing finger's PIP 20 mm and DIP 10 mm above its pad), also in the in-between frames
+  // (without the MCP heads' floor there, and without the free fingers' floors). The knuckle floors
+  // alone, at key frames, flattened the hand (the finger laid along its key, the wrist dropped);
+  // with the arch it stays curved. Frames with skin in an unplayed key, before the shape → with
+  // it: Für Elise 753 → 480 (deepest 28.9 → 29.1 mm), K. 545 439 → 295 (22.3 mm), the chords 485
+  // → 487 (14.1 → 11.3 mm); the frames between two key frames 279 → 22 in Für Elise. What is
+  // left: the frames next to an in-between pose (Für Elise 458 of 480); a finger pressing a white
+  // key's narrow back part between two black keys, whose DIP cannot rise over them with its pad
+  // held (black beside its white key, 88 frames in Für Elise); the thumb playing on its side
+  // (143); the chords, a finger slanted across its white neighbour with three pads held; and the
+  // fingers playing nothing (Für Elise 224 frames): the left hand stretched from E2 to E3 (frame
+  // 849, the middle finger 29 mm deep). Floors on the free fingers of the in-between frames too
+  // took the chords' left ring finger deeper (66 → 127 frames, 6.8 → 10.3 mm) for 8 fewer Für
+  // Elise frames, so they are not used. The bounds below are what is reached, to keep it from
+  // getting worse.
   const std::map<std::string, ContactBound> bounds = {
-      {"fur_elise", {760, 29.0, 266, 29.0}},
-      {"k545_opening", {442, 22.5, 194, 16.5}},
-      {"chord_progression", {488, 14.5, 66, 7.0}},
+      {"fur_elise", {480, 29.2, 224, 29.2}},
+      {"k545_opening", {295, 22.5, 195, 13.1}},
+      {"chord_progression", {487, 11.5, 66, 7.0}},
   };
   const ContactBound& bound = bounds.at(GetParam());
   EXPECT_LE(static_cast<int>(frames_with_contact.size()), bound.frames);

@@ -34,6 +34,7 @@ int main(int argc, char** argv) {
     solver::MotionOptions options;
     options.key_poses.ik.method = solver::IkMethod::kPrior;
     options.key_poses.hand_clearance = true;  // as scene_frame_test
+    options.key_poses.finger_shape = true;
     const solver::BuiltMotion built = solver::BuildMotion(p, left, right, keyboard, options);
     scene::FrameBuilderOptions frame_options;
     if (argc == 8) frame_options.look = config::LoadSceneOptions(argv[7]);

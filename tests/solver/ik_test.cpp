@@ -182,6 +182,57 @@ TEST(Ik, InactiveHeightBoundChangesNothing) {
   }
 }
 
+// A knuckle's floor (the finger's shape, KeyPoseTargets::knuckle_floor) is met with the pads on
+// their targets: the finger's PIP lifted 1 mm over the free solution's, or its DIP 1 mm up a floor
+// rising 45° away from the player (a black key behind it; a DIP goes at most a few millimetres
+// higher with its pad held), or its MCP head 3 mm (the arm lifts the hand), by every method; a
+// floor far below changes nothing.
+TEST(Ik, KnuckleBoundIsMetWithThePadsOnTheirTargets) {
+  const ArmModel model(ArmModelOptions{}, Side::kRight);
+  std::mt19937 rng(11);
+  IkWorkspace ws;
+  ArmData data;
+  for (int trial = 0; trial < 20; ++trial) {
+    const JointVector truth = NearbyPose(model, &rng, 0.5);
+    const KeyPoseTargets targets = TargetsOf(model, truth, 0b00110);  // fingers 2 and 3
+    for (IkMethod m : kMethods) {
+      IkOptions options;
+      options.method = m;
+      const IkResult free = SolveKeyPose(model, targets, model.q_b(), options, &ws);
+      ASSERT_EQ(free.status, IkStatus::kConverged);
+      ForwardKinematics(model, free.q, &data);
+      KeyPoseTargets bounded = targets, sloped = targets, raised = targets;
+      bounded.knuckle_floor[2][1] =
+          HalfSpace{Eigen::Vector3d::UnitY(), data.p_KJ[KnuckleJoint(3, 1)].y() + 0.001};
+      const Eigen::Vector3d n(0.0, 1.0, 1.0);
+      sloped.knuckle_floor[2][2] = HalfSpace{n, n.dot(data.p_KJ[KnuckleJoint(3, 2)]) + 0.001};
+      // The hand's arch: an MCP head 3 mm higher moves the arm, the pads held.
+      raised.knuckle_floor[2][0] =
+          HalfSpace{Eigen::Vector3d::UnitY(), data.p_KJ[KnuckleJoint(3, 0)].y() + 0.003};
+      KeyPoseTargets below = targets;
+      below.knuckle_floor[1][0] =
+          HalfSpace{Eigen::Vector3d::UnitY(), model.p_KS().y() - 1.5 * model.reach_m()};
+      for (const KeyPoseTargets* t : {&bounded, &sloped, &raised}) {
+        const IkResult r = SolveKeyPose(model, *t, model.q_b(), options, &ws);
+        ASSERT_EQ(r.status, IkStatus::kConverged)
+            << ToString(m) << " trial " << trial << (t == &sloped ? " sloped" : "") << " residual "
+            << r.residual_m;
+        ForwardKinematics(model, r.q, &data);
+        for (int k = 0; k < kKnucklesPerFinger; ++k) {
+          if (!t->knuckle_floor[2][k]) continue;
+          const HalfSpace& h = *t->knuckle_floor[2][k];
+          EXPECT_GE(h.n.dot(data.p_KJ[KnuckleJoint(3, k)]), h.c - options.tolerance_m);
+        }
+        EXPECT_LE(WorstDistance(model, r.q, *t), options.tolerance_m);
+        EXPECT_TRUE(WithinLimits(model, r.q));
+      }
+      const IkResult same = SolveKeyPose(model, below, model.q_b(), options, &ws);
+      EXPECT_EQ(same.q, free.q) << ToString(m) << " trial " << trial;
+      EXPECT_EQ(same.iterations, free.iterations);
+    }
+  }
+}
+
 TEST(Ik, BadHeightBoundIsAnError) {
   const ArmModel model(ArmModelOptions{}, Side::kRight);
   KeyPoseTargets targets;
@@ -189,6 +240,11 @@ TEST(Ik, BadHeightBoundIsAnError) {
   EXPECT_THROW(SolveKeyPose(model, targets, model.q_b(), IkOptions{}), Error);
   targets.y_KF_min[1] = 100.0;
   EXPECT_THROW(SolveKeyPose(model, targets, model.q_b(), IkOptions{}), Error);
+  KeyPoseTargets knuckle;
+  knuckle.knuckle_floor[3][2] = HalfSpace{Eigen::Vector3d::UnitY(), INFINITY};
+  EXPECT_THROW(SolveKeyPose(model, knuckle, model.q_b(), IkOptions{}), Error);
+  knuckle.knuckle_floor[3][2] = HalfSpace{Eigen::Vector3d::UnitX(), 0.0};
+  EXPECT_THROW(SolveKeyPose(model, knuckle, model.q_b(), IkOptions{}), Error);
 }
 
 TEST(Ik, WeightedPriorDiffersFromPriorOnlyThroughW) {

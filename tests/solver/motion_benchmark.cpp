@@ -55,6 +55,7 @@ void Pipeline(benchmark::State& state, IkMethod method, bool pre_keying,
   o.key_poses.ik.method = method;
   o.key_frames.pre_keying = pre_keying;
   o.key_poses.hand_clearance = hand_clearance;
+  o.key_poses.finger_shape = hand_clearance;
   std::size_t poses = 0;
   for (auto _ : state) {
     ph::scores::Performance p = stripped;

@@ -37,6 +37,7 @@ MotionMetrics PlayScore(const std::filesystem::path& path, IkMethod method, bool
   o.key_poses.ik.method = method;
   o.key_frames.pre_keying = pre_keying;
   o.key_poses.hand_clearance = hand_clearance;
+  o.key_poses.finger_shape = hand_clearance;  // the playing fingers' shape with it
   const BuiltMotion built = BuildMotion(p, left, right, DefaultKeyboard(), o);
   return ComputeMotionMetrics(built.motion, p.notes, left, right, DefaultKeyboard());
 }
