@@ -1,5 +1,5 @@
 // The sleeve as a surface of revolution about a bent axis: a closed profile (outer cap, outer
-// tube, rolled cuff, lip, inner tube, inner cap) swept along shoulder → elbow arc → forearm.
+// tube, cuff band, lip, inner tube, inner cap) swept along shoulder → elbow arc → forearm.
 #include "scene/body_sleeve.h"
 
 #include <Eigen/Geometry>
@@ -28,14 +28,33 @@ double SmoothStep(double t) {
   return t * t * (3 - 2 * t);
 }
 
-// Soft folds of the cloth, in [−1, 1]: a few slanted waves round and along the sleeve, faded
-// out at the shoulder and before the cuff (a rolled cuff is stiff). Outer and inner surfaces
-// move together, so the cloth keeps its thickness.
+// Soft folds of the cloth, in units of the fold amplitude: outer and inner surfaces move
+// together, so the cloth keeps its thickness, and nothing moves inward by more than one
+// amplitude (the clearance to the skin is larger). Up the arm, a few slanted waves round and
+// along the sleeve, faded out at the shoulder. Toward the cuff they turn into the gathers of a
+// sleeve sewn into a narrower band: pleats along the arm, four to nine round it, strongest about
+// 1 cm above the seam, with the cloth bloused a little outward, and pinched to the band's width
+// at the seam itself. The cuff band is stiffer: shallow creases at a third of the amplitude. All of
+// it is in the rest mesh, so it moves rigidly with the arm.
 double Folds(double sigma, double phi, double cuff_start) {
-  const double w =
-      SmoothStep(sigma / 0.05) * (1.0 - SmoothStep((sigma - cuff_start + 0.04) / 0.03));
-  return w * (0.5 * std::sin(3 * phi + 0.7 + 20 * sigma) + 0.3 * std::sin(5 * phi + 60 * sigma) +
-              0.2 * std::sin(2 * phi + 95 * sigma + 2.0));
+  const double up = SmoothStep(sigma / 0.05) * (0.5 * std::sin(3 * phi + 0.7 + 20 * sigma) +
+                                                0.3 * std::sin(5 * phi + 60 * sigma) +
+                                                0.2 * std::sin(2 * phi + 95 * sigma + 2.0));
+  const double d = cuff_start - sigma;  // above the seam, m
+  // On the band, soft creases slanting across it (its cloth buckles a little round the wrist).
+  const double x = sigma - cuff_start;
+  const double band =
+      0.35 * (0.5 * std::sin(5 * phi + 1.1 + 90 * x) + 0.3 * std::sin(7 * phi + 0.3 - 120 * x) +
+              0.2 * std::sin(3 * phi + 2.0));
+  if (d <= 0) return band;
+  // Gathers take over from the sleeve's folds over the last 6 cm above the seam.
+  const double mix = 1.0 - SmoothStep((d - 0.02) / 0.04);
+  const double rise = SmoothStep(d / 0.008);  // from the seam's pinch to full pleats
+  const double pleats = 0.5 * std::sin(6 * phi + 0.3 + 25 * d) +
+                        0.3 * std::sin(9 * phi + 1.7 - 40 * d) +
+                        0.2 * std::sin(4 * phi + 2.4 + 10 * d);
+  const double gathers = rise * (0.75 * pleats + 0.25) + (1.0 - rise) * band - rise * (1.0 - rise);
+  return (1.0 - mix) * up + mix * gathers;
 }
 
 }  // namespace
@@ -111,21 +130,33 @@ SleeveMesh BuildSleeve(const solver::ArmModel& model, const solver::ArmData& res
     profile.push_back({-0.6 * (r0 + half) * std::cos(a), half, std::sin(a)});
   }
   const double cuff_start = sigma_c - shape.cuff_height_m;
+  const double stitch_high = cuff_start + 0.005, stitch_low = sigma_c - 0.005;
+  const bool stitched = shape.cuff_height_m >= 0.015;  // room for two lines 5 mm inside
   auto tube = [&](double from, double to, double offset, bool cuff) {
     const double step_far = 0.010 * k_arm, step_near = 0.005 * k_arm;
     std::vector<double> sig;
     for (double x = from; from < to ? x < to : x > to;) {
       sig.push_back(x);
       const double near = std::min(std::abs(x - sigma_c), std::abs(x - 0.5 * (sigma_a + sigma_b)));
-      const double step = near < 0.06 ? step_near : step_far;
+      double step = near < 0.06 ? step_near : step_far;
+      // 1 mm rings over the seam and the stitching, which are a few millimetres wide.
+      if (cuff && (std::abs(x - cuff_start - 0.003) < 0.011 || std::abs(x - stitch_low) < 0.004))
+        step = 0.001;
       x += from < to ? step : -step;
     }
     for (double x : sig) {
       double o = offset;
       if (cuff && x > cuff_start) {
-        // The rolled cuff: a rounded band proud of the sleeve.
+        // The cuff: a band proud of the sleeve, its top edge a rounded step 3 mm long at the
+        // seam, with a line of topstitching (a groove 0.6 mm deep) 5 mm inside each edge.
         const double t = (x - cuff_start) / shape.cuff_height_m;
-        o += shape.cuff_thickness_m * std::sqrt(SmoothStep(t / 0.25)) * (1.0 - 0.15 * t);
+        const auto groove = [&](double at) {
+          const double g = (x - at) / 0.0012;
+          return stitched ? 0.12 * std::exp(-g * g) : 0.0;
+        };
+        o += shape.cuff_thickness_m *
+             (std::sqrt(SmoothStep((x - cuff_start) / 0.003)) * (1.0 - 0.15 * t) -
+              groove(stitch_high) - groove(stitch_low));
       }
       if (x > 0) profile.push_back({x, o, 1.0});
     }

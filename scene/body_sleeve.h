@@ -1,5 +1,5 @@
 // The shirt sleeve of a right arm at the rest pose: a closed cloth shell from a rounded cap at
-// the shoulder down the upper arm, round the elbow and along the forearm to a rolled cuff.
+// the shoulder down the upper arm, round the elbow and along the forearm, gathered into a cuff.
 #pragma once
 
 #include <vector>

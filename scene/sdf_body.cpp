@@ -73,9 +73,10 @@ double GroupEval(const SdfGroup& g, const Eigen::Vector3d& p) {
   double v = g.primitives[0].Eval(p);
   for (size_t i = 1; i < g.primitives.size(); ++i) {
     const SdfPrimitive& q = g.primitives[i];
+    const double k = q.k >= 0.0 ? q.k : g.k;
     // smin(v, q, k) = v exactly when q >= v + k; the bounding sphere proves it cheaply.
-    if (((p - q.centre).norm() - q.radius) * q.stretch >= v + g.k) continue;
-    v = SmoothMin(v, q.Eval(p), g.k);
+    if (((p - q.centre).norm() - q.radius) * q.stretch >= v + k) continue;
+    v = SmoothMin(v, q.Eval(p), k);
   }
   return v;
 }
@@ -202,10 +203,20 @@ BodySdf::BodySdf(const solver::ArmModel& model, double skin_end_from_elbow_m) {
     SdfPrimitive fb = Cone(F(w_end - cap0 * r0, 0, 0), F(0.015, 0, 0), R4.col(2), r0, 19.5 * mm,
                            1.38, 0.0, kForearmBone);
     fb.cap0 = cap0;
+    // The forearm meets the palm's cap at the wrist with a tighter blend than the palm's own:
+    // at 10 mm the two similar widths swelled into a bulge 4 mm proud on the radial side of the
+    // wrist (the wrist is the arm's narrowest point, not a bulge); 6 mm leaves a slight waist.
+    fb.k = 6 * mm;
     palm_.primitives.push_back(fb);
-    // The head of the ulna, dorsal on the little-finger side of the wrist.
-    palm_.primitives.push_back(
-        Ellipsoid(F(0.022, -23 * mm, 9 * mm), R4, 9 * mm, 7 * mm, 7 * mm, kForearmBone));
+    // The head of the ulna, dorsal on the little-finger side of the wrist: a knob about 2.6 mm
+    // proud of the forearm's ulnar-dorsal surface, with a tight blend. Bigger (9 x 7 x 7 mm at
+    // (-23, 9) mm) and blended with the palm's 10 mm it stood 7.2 mm proud, 3 mm of it the
+    // blend's swelling (2.8 mm sideways too): the lump on the back of the wrist in the
+    // overhead frames.
+    SdfPrimitive ulna =
+        Ellipsoid(F(0.022, -21.5 * mm, 7.5 * mm), R4, 10 * mm, 6.5 * mm, 6.5 * mm, kForearmBone);
+    ulna.k = 5 * mm;
+    palm_.primitives.push_back(ulna);
   }
   palm_.Bound();
 

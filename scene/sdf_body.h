@@ -21,7 +21,11 @@ struct SdfPrimitive {
   double r0 = 0.01, r1 = 0.01;                         // m
   double ey = 1.0, ez = 1.0, oz = 0.0;                 // ratios; oz in m
   double cap0 = 1.0, cap1 = 1.0;                       // ratios
-  int bone = 0;                                        // scene/skeleton.h numbering
+  // Blend radius against the group's earlier primitives (m); negative: the group's k. A small
+  // bony landmark takes a tighter blend than the soft tissue it sits on, or the group's wide
+  // blend swells it into a lump.
+  double k = -1.0;
+  int bone = 0;  // scene/skeleton.h numbering
   // A bounding sphere (K, m) and a lower bound of Eval / (distance to the shape), set by Bound.
   Eigen::Vector3d centre = Eigen::Vector3d::Zero();
   double radius = 0.0, stretch = 1.0;

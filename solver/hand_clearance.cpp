@@ -20,7 +20,10 @@ namespace {
 // Measured from the scene's rest mesh (the signed-distance body of scene/sdf_body.cpp,
 // polygonised and decimated) at hand_length_mm = 190, each rounded up by 0.3 mm; the test
 // ClearanceCapsulesHoldTheRestSkin in tests/scene/frame_builder_test.cpp fails when a vertex of
-// the rest skin falls outside them.
+// the rest skin falls outside them. Re-meshing the skin anywhere (the decimation is global)
+// moves its vertices on the surface by up to about 0.5 mm: the wrist's smaller ulnar head and
+// tighter forearm blend put one 0.37 mm outside the middle metacarpal's palm capsule
+// (its head radius 0.0726 -> 0.0751) and one 0.003 mm outside the thenar's second (+0.0002).
 struct CapsuleSkin {
   double offset_y = 0.0;  // radial positive (the right hand's)
   double offset_z = 0.0;
@@ -48,10 +51,10 @@ constexpr CapsuleSkin kDigitSkin[5][3] = {
 // The thenar eminence around the thumb's metacarpal, beside its own capsule (the metacarpal's
 // frame; the muscle reaches across toward the palm).
 constexpr CapsuleSkin kThenarSkin[2] = {{-0.0610, -0.0632, 0.0016, 0.1627},
-                                        {-0.0342, -0.1323, 0.0763, 0.0745}};
+                                        {-0.0342, -0.1323, 0.0765, 0.0747}};
 // The palm along each long finger's metacarpal (index..little), and the forearm at the wrist.
 constexpr CapsuleSkin kPalmSkin[4] = {{0.0389, -0.0520, 0.0979, 0.0897},
-                                      {-0.0124, -0.0660, 0.0726, 0.0910},
+                                      {-0.0124, -0.0660, 0.0751, 0.0910},
                                       {-0.0103, -0.0263, 0.0947, 0.0957},
                                       {-0.0183, -0.0215, 0.0995, 0.0979}};
 constexpr CapsuleSkin kForearmSkin = {-0.0044, -0.0634, 0.1905, 0.1878};
