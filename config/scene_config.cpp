@@ -585,13 +585,13 @@ RenderPresets DefaultRenderPresets() {
   film.denoise = true;
   film.shutter_deg = 180;
   film.shutter_steps = 5;
-  // The film's frame with its samples where the denoised frame is still wrong: 61 a pixel on
+  // The film's frame with its samples where the denoised frame is still wrong: 42 a pixel on
   // average from 16 (at most 1024); see config/render/presets.toml for what it costs and gives.
   RenderPreset film_adaptive = film;
   film_adaptive.spp = 1024;
   film_adaptive.adaptive.enabled = true;
   film_adaptive.adaptive.min_spp = 16;
-  film_adaptive.adaptive.mean_spp = 61;
+  film_adaptive.adaptive.mean_spp = 42;
   film_adaptive.adaptive.dark_floor = 0.1f;
   film_adaptive.adaptive_error = RenderPreset::AdaptiveError::kDenoised;
   return {{"test", test}, {"preview", preview}, {"film", film}, {"film-adaptive", film_adaptive}};

@@ -48,7 +48,7 @@ TEST(RenderPresets, BundledFileEqualsThePresetsInCode) {
   EXPECT_EQ(file.at("test").fps, 10.0);
   const RenderPreset& adaptive = file.at("film-adaptive");
   EXPECT_TRUE(adaptive.adaptive.enabled);
-  EXPECT_EQ(adaptive.adaptive.mean_spp, 61.0f);
+  EXPECT_EQ(adaptive.adaptive.mean_spp, 42.0f);
   EXPECT_EQ(adaptive.adaptive_error, RenderPreset::AdaptiveError::kDenoised);
 }
 
