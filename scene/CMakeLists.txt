@@ -15,4 +15,4 @@ target_sources(ph_scene PRIVATE skin_weights.cpp skinning.cpp)
 target_sources(ph_scene PRIVATE look.cpp skin_relief.cpp key_mesh.cpp piano.cpp studio.cpp camera_rig.cpp)
 target_sources(ph_scene PRIVATE body_mesh.cpp body_nails.cpp body_sleeve.cpp sdf_body.cpp polygonize.cpp mesh_decimate.cpp mesh_check.cpp)
 # The per-frame scene (issue 5).
-target_sources(ph_scene PRIVATE frame_builder.cpp played_range.cpp)
+target_sources(ph_scene PRIVATE frame_builder.cpp key_contact.cpp played_range.cpp)

@@ -83,7 +83,11 @@ FrameBuilder::FrameBuilder(const solver::Motion& motion, const solver::ArmModel&
     : motion_(motion),
       keyboard_(keyboard),
       options_(options),
-      scene_(std::make_unique<raytrace::Scene>()) {
+      scene_(std::make_unique<raytrace::Scene>()),
+      key_contact_(keyboard) {
+  if (!(options_.key_contact_m >= 0 && options_.key_contact_m <= 0.02)) {
+    throw Error("frame builder: key_contact_m must be between 0 and 0.02 m");
+  }
   PH_CHECK(left.side() == solver::Side::kLeft && right.side() == solver::Side::kRight);
   piano_ = std::make_unique<Piano>(keyboard, options_.look.piano, options_.X_WK, scene_.get());
   AddStudio(options_.look.studio, options_.X_WK, scene_.get());
@@ -264,13 +268,10 @@ const raytrace::Scene& FrameBuilder::Build(double t_s, const FrameShutter& shutt
     arm.nail_steps.resize(n);
     for (int k = 0; k < n; ++k)
       PoseArm(step_times_[k], side, arm, &arm.steps[k], &arm.nail_steps[k]);
-    if (frame_step >= 0) {
-      arm.frame = arm.steps[frame_step];
-    } else {
+    if (frame_step < 0) {
       NailTransforms unused;
       PoseArm(t_s, side, arm, &arm.frame, &unused);
     }
-    UploadArm(&arm);
   }
 
   // The keys under the pads of both hands at every step.
@@ -287,6 +288,21 @@ const raytrace::Scene& FrameBuilder::Build(double t_s, const FrameShutter& shutt
     depression_steps_[k] = depressions(arms_[0].steps[k], arms_[1].steps[k]);
   depressions_ =
       frame_step >= 0 ? depression_steps_[frame_step] : depressions(arms_[0].frame, arms_[1].frame);
+  // The skin gives where it grazes a key it does not press, at each step against that step's
+  // keys; then the arms go to the scene.
+  for (Arm& arm : arms_) {
+    for (int k = 0; k < n; ++k) {
+      arm.steps[k].contact_vertices = key_contact_.Resolve(
+          depression_steps_[k], options_.key_contact_m, &arm.steps[k].skin_positions);
+    }
+    if (frame_step >= 0) {
+      arm.frame = arm.steps[frame_step];
+    } else {
+      arm.frame.contact_vertices =
+          key_contact_.Resolve(depressions_, options_.key_contact_m, &arm.frame.skin_positions);
+    }
+    UploadArm(&arm);
+  }
   TurnKeys();
   scene_->Commit();
   return *scene_;

@@ -13,6 +13,7 @@
 #include "raytrace/render.h"
 #include "raytrace/scene.h"
 #include "scene/body_mesh.h"
+#include "scene/key_contact.h"
 #include "scene/look.h"
 #include "scene/piano.h"
 #include "scene/skinning.h"
@@ -28,6 +29,11 @@ struct FrameBuilderOptions {
   SkinWeightOptions weights;
   SkinningMethod skinning = SkinningMethod::kDualQuaternion;
   raytrace::Transform X_WK;  // where the keyboard frame K sits in the world W (identity)
+  // Skin up to this deep inside a key that is not down is pushed out to the key's nearest face
+  // (scene/key_contact.h), m; 0: off. Skin gives that much against a hard edge: a fingertip's
+  // pulp flattens by 2–3 mm under a key's force, and the soft tissue over a finger's sides is
+  // 2–4 mm thick. Deeper skin is left in the key, where it shows as the pose error it is.
+  double key_contact_m = 0.002;
 };
 
 // What one arm looks like at a time: its joint angles, the skinned skin and sleeve vertices in
@@ -37,6 +43,8 @@ struct ArmFrame {
   std::vector<raytrace::Vec3> skin_positions, skin_normals;
   std::vector<raytrace::Vec3> sleeve_positions, sleeve_normals;
   std::array<Eigen::Vector3d, solver::kNumFingers> pads_K;
+  // Skin vertices pushed out of the keys they grazed (FrameBuilderOptions::key_contact_m).
+  int contact_vertices = 0;
 };
 
 // The interval a frame is exposed over and how many poses sample it: `steps` times evenly spaced
@@ -126,6 +134,7 @@ class FrameBuilder {
   FrameBuilderOptions options_;
   std::unique_ptr<raytrace::Scene> scene_;
   std::unique_ptr<Piano> piano_;
+  KeyContact key_contact_;
   std::array<Arm, 2> arms_;
   std::array<double, solver::kNumKeys> depressions_{};
   std::vector<std::array<double, solver::kNumKeys>> depression_steps_;

@@ -12,3 +12,5 @@ endif()
 ph_add_test(scene_golden_test golden_frame_test.cpp LIBS ph_scene ph_test_golden LABELS slow)
 # Motion blur of the per-frame scene (shutter steps, a blurred crop of the fastest finger).
 ph_add_test(scene_frame_blur_test frame_blur_test.cpp LIBS ph_scene LABELS slow)
+# The skin's contact with the keys it grazes.
+ph_add_test(scene_key_contact_test key_contact_test.cpp LIBS ph_scene)

@@ -3,9 +3,12 @@
 // and with motion blur.
 #include <benchmark/benchmark.h>
 
+#include <array>
 #include <memory>
+#include <vector>
 
 #include "scene/frame_builder.h"
+#include "scene/key_contact.h"
 #include "scores/reader.h"
 #include "solver/fingering.h"
 #include "solver/motion_builder.h"
@@ -56,6 +59,35 @@ void BM_BuildFrame(benchmark::State& state) {
                           f.builder->meshes(solver::Side::kRight).skin.positions.size());
 }
 BENCHMARK(BM_BuildFrame)->Unit(benchmark::kMillisecond);
+
+// The skin's contact with the keys alone (part of Build): both arms' skinned skin, copied and
+// scanned against the keys at rest, over a frame a second of the motion (the skin Build left,
+// already out of the keys: the scan is the cost, and the copy is counted with it).
+void BM_KeyContact(benchmark::State& state) {
+  Fixture& f = Shared();
+  const solver::Motion& motion = f.built->motion;
+  const KeyContact contact(solver::DefaultKeyboard());
+  std::vector<std::vector<raytrace::Vec3>> skins;
+  std::vector<std::array<double, solver::kNumKeys>> depressions;
+  for (double t = motion.start_s(); t <= motion.end_s(); t += 1.0) {
+    f.builder->Build(t);
+    for (const solver::Side side : {solver::Side::kLeft, solver::Side::kRight})
+      skins.push_back(f.builder->arm(side).skin_positions);
+    depressions.push_back(f.builder->key_depressions());
+  }
+  size_t i = 0;
+  int moved = 0;
+  for (auto _ : state) {
+    for (int a = 0; a < 2; ++a) {
+      std::vector<raytrace::Vec3> skin = skins[2 * i + a];
+      moved += contact.Resolve(depressions[i], f.options.key_contact_m, &skin);
+      benchmark::DoNotOptimize(skin.data());
+    }
+    i = (i + 1) % depressions.size();
+  }
+  state.counters["moved_per_frame"] = benchmark::Counter(moved, benchmark::Counter::kAvgIterations);
+}
+BENCHMARK(BM_KeyContact)->Unit(benchmark::kMillisecond);
 
 // Build(t, shutter): the same over a 180° shutter centred on each frame, posed at N steps (1 is
 // Build(t)); the skinning is N times, the refit of the arms and keys that move multi-step.

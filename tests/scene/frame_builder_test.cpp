@@ -339,6 +339,9 @@ TEST_P(FrameBuilderTest, PadsTrackTheModelAndKeysOnlyMoveWhenPlayed) {
   const solver::Motion& motion = piece->built->motion;
   double worst_pad_mm = 0;
   int unplayed_sinks = 0, vertices_in_keys = 0, frames = 0;
+  // Skin vertices the builder pushed out of keys they grazed (key_contact_m), and their frames.
+  long contact_vertices = 0;
+  int contact_frames = 0;
   double deepest_mm = 0, free_deepest_mm = 0;
   int free_deepest_frame = -1, free_deepest_side = -1, free_deepest_digit = -1;
   int deepest_bone = -1;
@@ -353,6 +356,10 @@ TEST_P(FrameBuilderTest, PadsTrackTheModelAndKeysOnlyMoveWhenPlayed) {
   double free_capsule_mm = 0;
   for (double t = motion.start_s(); t <= motion.end_s(); t += 1 / kFps, ++frames) {
     builder.Build(t);
+    const int grazed = builder.arm(solver::Side::kLeft).contact_vertices +
+                       builder.arm(solver::Side::kRight).contact_vertices;
+    contact_vertices += grazed;
+    contact_frames += grazed > 0;
     double frame_mm = 0;
     int frame_bone = -1, frame_side = -1;
     for (int s = 0; s < 2; ++s) {
@@ -494,6 +501,9 @@ TEST_P(FrameBuilderTest, PadsTrackTheModelAndKeysOnlyMoveWhenPlayed) {
       free_deepest_side == 0 ? "left" : "right", free_deepest_digit);
   breakdown.Print();
   std::printf(
+      "  skin pushed out of keys it grazed (up to %.1f mm): %ld vertex-frames in %d frames\n",
+      1e3 * options.key_contact_m, contact_vertices, contact_frames);
+  std::printf(
       "  the solver's capsules of fingers playing nothing: %zu frames deeper than 0.5 mm, "
       "deepest %.2f mm\n",
       frames_with_free_capsule.size(), free_capsule_mm);
@@ -533,12 +543,16 @@ TEST_P(FrameBuilderTest, PadsTrackTheModelAndKeysOnlyMoveWhenPlayed) {
   // fingers playing nothing (Für Elise 224 frames): the left hand stretched from E2 to E3 (frame
   // 849, the middle finger 29 mm deep). Floors on the free fingers of the in-between frames too
   // took the chords' left ring finger deeper (66 → 127 frames, 6.8 → 10.3 mm) for 8 fewer Für
-  // Elise frames, so they are not used. The bounds below are what is reached, to keep it from
-  // getting worse.
+  // Elise frames, so they are not used. Then the skin gives: up to 2 mm inside a key at rest it is
+  // pushed to the key's nearest face (FrameBuilderOptions::key_contact_m, scene/key_contact.h), as
+  // a finger's side flattens against the wall of the key beside its own. Frames with skin in an
+  // unplayed key: Für Elise 485 → 185, K. 545 294 → 137, the chords 487 → 483 (the chords' are
+  // 5–11 mm deep: the hand held low over three pads). What is left is deeper than the skin gives,
+  // and is the pose's. The bounds below are what is reached, to keep it from getting worse.
   const std::map<std::string, ContactBound> bounds = {
-      {"fur_elise", {485, 29.2, 228, 29.2}},
-      {"k545_opening", {295, 22.5, 195, 13.1}},
-      {"chord_progression", {487, 11.5, 67, 7.0}},
+      {"fur_elise", {185, 29.2, 101, 29.2}},
+      {"k545_opening", {137, 18.9, 108, 12.8}},
+      {"chord_progression", {483, 10.3, 35, 6.3}},
   };
   const ContactBound& bound = bounds.at(GetParam());
   EXPECT_LE(static_cast<int>(frames_with_contact.size()), bound.frames);
