@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "solver/key_poses_solver.h"
 #include "solver/kinematics.h"
 #include "solver/motion.h"
 
@@ -43,9 +44,6 @@ namespace {
 // WorstEntry follows each pad between its check points at this step, m.
 constexpr double kSweepStepM = 0.0005;
 
-KeyFrame Between(const Keyboard& keyboard, const KeyFrame& fa, const KeyFrame& fb, double s,
-                 double clearance_m, double slack_m, double front_margin_m, double strike_s);
-
 // The key a finger's target presses (its pad below that key's top), or -1: a pad may enter
 // only such a key between two key poses.
 int PressedKey(const Keyboard& keyboard, const FingerTarget& target) {
@@ -65,96 +63,50 @@ void MarkPlayed(const KeyFrame& frame, Dropped dropped, PlayedKeys* played) {
   }
 }
 
-class PoseSolver {
- public:
-  PoseSolver(const ArmModel& model, const Keyboard& keyboard, const KeyPoseOptions& options,
-             std::vector<std::string>* warnings)
-      : model_(model),
-        keyboard_(keyboard),
-        options_(options),
-        warnings_(warnings),
-        clearance_(model, keyboard, options.clearance),
-        metric_(IkMethodMetric(model, options.ik.method)) {}
+// The in-between frame at fraction s from fa to fb. A finger that stays put keeps its role; a
+// moving one travels the straight line between its two targets in x and z, lifted clear of
+// every key under it and of the keys at either end (clearance_m above the highest top within
+// slack_m sideways): the straight line from one pressed key to the next runs through the keys
+// between them, and a finger changing keys travels above them (it comes out of one key and down
+// into the next).
+KeyFrame Between(const Keyboard& keyboard, const KeyFrame& fa, const KeyFrame& fb, double s,
+                 double clearance_m, double slack_m, double front_margin_m, double strike_s) {
+  KeyFrame f;
+  f.time_s = (1 - s) * fa.time_s + s * fb.time_s;
+  for (int i = 0; i < kNumFingers; ++i) {
+    const FingerTarget& a = fa.fingers[i];
+    const FingerTarget& b = fb.fingers[i];
+    if (a.role == FingerRole::kFree || b.role == FingerRole::kFree) continue;
+    const bool same = a.note == b.note && a.p_KF == b.p_KF;
+    // Down onto its key (pre-keying to keying) or up from it (releasing): a line over its key.
+    // (An in-between target carries the note it travels to, wherever it is.)
+    const bool own = a.note == b.note && Keyboard::HasKey(b.pitch) &&
+                     keyboard.key(b.pitch).ContainsTop(a.p_KF.x(), a.p_KF.z());
+    // Exactly b's target when staying: (1 − s) a + s a is not a in floating point.
+    Eigen::Vector3d p = same ? b.p_KF : Eigen::Vector3d((1 - s) * a.p_KF + s * b.p_KF);
+    // A strike without pre-keying stays above the keys until strike_s before its onset.
+    const bool early_strike = b.role == FingerRole::kKeying &&
+                              !(a.role == FingerRole::kPreKeying && a.note == b.note) &&
+                              fb.time_s - f.time_s > strike_s;
+    if (!own || early_strike) {
+      // Over the higher of the two keys too, so that it comes down onto a black key from above.
+      double floor = FloorBelow(keyboard, p.x(), p.z(), slack_m, front_margin_m);
+      for (int pitch : {a.pitch, b.pitch})
+        if (Keyboard::HasKey(pitch)) floor = std::max(floor, keyboard.key(pitch).top_y);
+      p.y() = std::max(p.y(), floor + clearance_m);
+    }
+    // On the way down from a pre-keying frame it is still the paper's approach.
+    const FingerRole role = same                                      ? b.role
+                            : own && a.role == FingerRole::kPreKeying ? FingerRole::kPreKeying
+                                                                      : FingerRole::kTransit;
+    f.fingers[i] = {role, b.pitch, b.note, p};
+  }
+  return f;
+}
 
-  // The frame's pose; an unreachable one is retried without its released fingers' targets, then
-  // without its held keys, then without its waiting (pre-keying) fingers too.
-  KeyPose Solve(const KeyFrame& frame, const JointVector& q0);
-  // The fingers freed: none; released ones; released ones and holds; all but the striking ones.
-  enum Drop { kKeepAll, kDropReleased, kDropHolds, kDropAll };
-  KeyPose Solve(const KeyFrame& frame, const JointVector& q0, Drop drop);
-  // SolveKeyPose from q0, and from q_b when q0 does not reach; guarded: a non-finite pose
-  // (an IK defect, fixed, once seen with method B) is reported as unreachable at the start
-  // pose instead of poisoning the following frames. `restart` false: q0 only (the clearance
-  // passes, whose fallback is the height-only bound from the free solution).
-  IkResult Ik(const KeyPoseTargets& targets, const JointVector& q0, bool restart = true);
-  // The clearance active set from `result` (solved for `targets`): pin every free pad lower
-  // than clearance_m over the keys within slack_m at its (x, z) at that height, or with
-  // `height_only` bound its height alone (KeyPoseTargets::y_KF_min, x and z free), and
-  // re-solve, max_clearance_passes times.
-  IkResult Clear(KeyPoseTargets* targets, IkResult result, double clearance_m, double slack_m,
-                 bool height_only, KeyPose* pose);
-  // KeyPoseOptions::finger_shape from `result`, which reached *targets: bounds the knuckles
-  // found below their floor (HandClearance::Floor, the keys their finger does not play in
-  // `played`, or the arch's heights, whichever is higher) and re-solves from there,
-  // finger_shape_passes times;
-  // *targets keeps the bounds of the last pass that reached its targets, and that pass's
-  // result is returned.
-  IkResult Shape(KeyPoseTargets* targets, const PlayedKeys& played, IkResult result, KeyPose* pose);
-  // The free fingers out of the keys (KeyPoseOptions::hand_clearance, HandClearance::Clear)
-  // from `result`, which reached `targets`; records what is left in pose->clearance_depth_m.
-  void ClearHand(const KeyPoseTargets& targets, const PlayedKeys& played, IkResult* result,
-                 KeyPose* pose);
-  // At a key frame, after the free fingers: each finger with a target by its own four joints,
-  // its pad held where it is (the finger rolls about it), then the whole arm with every pad
-  // held, out of the keys they do not play, each kept where it leaves the capsules shallower
-  // (ClearanceOptions::playing_fingers, whole_arm).
-  void ClearPlayingFingers(const KeyPoseTargets& targets, const PlayedKeys& played,
-                           IkResult* result, KeyPose* pose);
-  // HandClearance::Clear from *q moving the joints of D, up to three times, each letting the
-  // capsules it could not clear stay as deep as they are at *q; true and *q updated when it
-  // reached every target.
-  bool StepOut(const KeyPoseTargets& targets, const PlayedKeys& played, const JointVector& D,
-               JointVector* q, KeyPose* pose);
-  // Whether `drop` lets a finger of this role go.
-  static bool Dropped(Drop drop, FingerRole role);
-  // Frees the fingers the last Solve(frame, q0) let go in `frame`, so that the in-between frames
-  // next to it do not bring them back; returns, per finger, the note whose held key it let go
-  // (or −1).
-  std::array<int, kNumFingers> FreeDropped(KeyFrame* frame) const;
-  // Records a pose kept in the motion: an unreachable one becomes a warning.
-  void Accept(const KeyPose& pose);
-  // Appends the in-between frames and poses that (a, b) needs, in time order, bisecting where
-  // a pad enters a key it should not, down to max_insertions levels.
-  void Refine(const KeyFrame& fa, const KeyPose& a, const KeyFrame& fb, const KeyPose& b, int depth,
-              std::vector<KeyFrame>* frames, std::vector<KeyPose>* poses);
-  // The deepest entry (m) of a pad into a key its finger targets in neither frame, over the
-  // interior check points of the linear interpolation from a to b, and where it is.
-  double WorstEntry(const KeyFrame& fa, const KeyPose& a, const KeyFrame& fb, const KeyPose& b,
-                    double* t_worst);
+}  // namespace
 
- private:
-  const ArmModel& model_;
-  const Keyboard& keyboard_;
-  const KeyPoseOptions& options_;
-  std::vector<std::string>* warnings_;
-  HandClearance clearance_;
-  JointVector metric_;
-  IkWorkspace ws_;
-  ArmData data_;
-  bool in_between_ = false;  // solving an in-between frame
-  // The fingers ClearHand may move (bit f for finger f + 1): all at a key frame; in an
-  // in-between frame only those free at both its ends, so that no finger's way to a key bends.
-  unsigned movable_ = (1u << kNumFingers) - 1;
-
- public:
-  // The free fingers ClearHand may try other shapes for at a key frame
-  // (ClearanceOptions::reseed_depth_m): those without a target in the key frames either side
-  // too (one about to strike or just released keeps its way).
-  unsigned reseedable = (1u << kNumFingers) - 1;
-
- private:
-  Drop drop_ = kKeepAll;  // what the last Solve(frame, q0) let go
-};
+namespace key_poses_internal {
 
 std::array<int, kNumFingers> PoseSolver::FreeDropped(KeyFrame* frame) const {
   std::array<int, kNumFingers> let_go;
@@ -275,298 +227,6 @@ KeyPose PoseSolver::Solve(const KeyFrame& frame, const JointVector& q0, Drop dro
   pose.status = result.status;
   pose.residual_m = result.residual_m;
   return pose;
-}
-
-IkResult PoseSolver::Shape(KeyPoseTargets* targets_io, const PlayedKeys& played, IkResult result,
-                           KeyPose* pose) {
-  if (!options_.finger_shape || (in_between_ && !options_.finger_shape_in_between) ||
-      result.status != IkStatus::kConverged)
-    return result;
-  for (int pass = 0; pass < options_.finger_shape_passes; ++pass) {
-    ForwardKinematics(model_, result.q, &data_);
-    KeyPoseTargets bounded = *targets_io;
-    // The lift each new floor asks for (m along its normal), for the half-way retry.
-    std::array<std::array<double, kKnucklesPerFinger>, kNumFingers> lift{};
-    bool added = false;
-    bool any_target = false;
-    for (int f = 0; f < kNumFingers; ++f)
-      any_target |= bounded.p_KF[f].has_value();
-    if (!any_target) break;
-    for (int f = 0; f < kNumFingers; ++f) {
-      const bool playing = bounded.p_KF[f].has_value();
-      for (int k = 0; k < kKnucklesPerFinger; ++k) {
-        // No floor for the thumb's CMC; none for the MCP heads in an in-between frame (an arm
-        // row: it bends the striking pads' paths, Für Elise C a pressed a key falsely).
-        if (k == 0 && (f == 0 || in_between_)) continue;
-        // A free finger only at key frames: floors on the free fingers of the in-between frames
-        // took the chords' left ring finger deeper (66 → 127 frames with it in a key).
-        if (!playing && in_between_) continue;
-        const Eigen::Vector3d& p = data_.p_KJ[KnuckleJoint(f + 1, k)];
-        const double r = clearance_.KnuckleRadius(f + 1, k);
-        // Above the keys this finger does not play (every key for a free finger).
-        double floor = k == 0 ? -INFINITY
-                              : clearance_.Floor(p.x(), p.z(), r, played, 1u << f) +
-                                    options_.finger_shape_margin_m;
-        // The arch's floor, flat: where it is the higher, it is the bound.
-        double arch = -INFINITY;
-        if (k == 0 && options_.arch_mcp_height_m > 0) arch = options_.arch_mcp_height_m;
-        if (f > 0 && k == 1 && playing && options_.arch_pip_rise_m > 0)
-          arch = bounded.p_KF[f]->y() + options_.arch_pip_rise_m;
-        if (f > 0 && k == 2 && playing && options_.arch_dip_rise_m > 0)
-          arch = bounded.p_KF[f]->y() + options_.arch_dip_rise_m;
-        if (!std::isfinite(std::max(floor, arch)) || p.y() >= std::max(floor, arch) - 1e-6)
-          continue;
-        Eigen::Vector3d n = Eigen::Vector3d::UnitY();
-        if (floor > arch) {
-          // The floor's tangent plane there (HandClearance::FloorSlope): beside a key's edge the
-          // knuckle may also move away from it, in front of a black key forward.
-          const Eigen::Vector2d slope =
-              clearance_.FloorSlope(p.x(), p.z(), r, played, static_cast<ClearancePart>(f));
-          n = Eigen::Vector3d(-slope.x(), 1.0, -slope.y());
-        } else {
-          floor = arch;
-        }
-        lift[f][k] = floor - p.y();
-        bounded.knuckle_floor[f][k] = HalfSpace{n, n.dot(p) + lift[f][k]};
-        added = true;
-      }
-    }
-    if (!added) break;
-    IkResult shaped = Ik(bounded, result.q, /*restart=*/false);
-    pose->iterations += shaped.iterations;
-    if (shaped.status != IkStatus::kConverged) {
-      // Out of reach with its pad held (a finger between two black keys cannot lift its DIP
-      // over them): half way up, and the next pass tries again from there.
-      for (int f = 0; f < kNumFingers; ++f)
-        for (int k = 0; k < kKnucklesPerFinger; ++k)
-          if (lift[f][k] > 0) bounded.knuckle_floor[f][k]->c -= 0.5 * lift[f][k];
-      shaped = Ik(bounded, result.q, /*restart=*/false);
-      pose->iterations += shaped.iterations;
-      if (shaped.status != IkStatus::kConverged) break;
-    }
-    *targets_io = bounded;
-    result = shaped;
-  }
-  return result;
-}
-
-void PoseSolver::ClearHand(const KeyPoseTargets& targets, const PlayedKeys& played,
-                           IkResult* result, KeyPose* pose) {
-  // Only a pose that reached its targets: the step keeps them, it does not find them. Where
-  // the whole hand cannot be cleared together with its targets (a pressing finger wider than
-  // the gap between two black keys, a stretch), the capsules left inside when the step stalls
-  // go no deeper than they are in the pads' solution and the rest is cleared, twice at most.
-  // The free pads keep clear of the keys as in Clear (their floor + clearance_m, or as high as
-  // they are when lower).
-  if (result->status == IkStatus::kConverged) {
-    ForwardKinematics(model_, result->q, &data_);
-    KeyPoseTargets bounded = targets;
-    for (int f = 0; f < kNumFingers; ++f) {
-      if (bounded.p_KF[f] || bounded.y_KF_min[f]) continue;
-      const Eigen::Vector3d& p = data_.p_KP[f];
-      const double floor =
-          FloorBelow(keyboard_, p.x(), p.z(), options_.clearance_slack_m, options_.front_margin_m);
-      if (std::isfinite(floor)) bounded.y_KF_min[f] = std::min(p.y(), floor + options_.clearance_m);
-    }
-    // Only the fingers without a target move (their own joints): moving the arm or a finger
-    // that plays bends the interpolated paths of the striking pads between the poses, and the
-    // keys went down early (seen in Für Elise and K. 545 with the whole hand free). The palm
-    // and the playing fingers stay where the pads' solution has them.
-    JointVector D = metric_;
-    D.head<kWristDeviation + 1>().setZero();
-    for (int f = 0; f < kNumFingers; ++f)
-      if (targets.p_KF[f] || !(movable_ >> f & 1)) D.segment<4>(FingerFirstJoint(f + 1)).setZero();
-    const std::vector<ClearanceCapsule>& capsules = clearance_.capsules();
-    // The capsules the step moves (a free finger's), and the deepest of them at a pose.
-    std::uint32_t moved = 0;
-    for (int i = 0; i < static_cast<int>(capsules.size()); ++i)
-      for (std::uint32_t bits = capsules[i].chain; bits != 0; bits &= bits - 1)
-        if (D[std::countr_zero(bits)] > 0) moved |= std::uint32_t{1} << i;
-    const auto deepest_moved = [&](const JointVector& q_at) {
-      ForwardKinematics(model_, q_at, &data_);
-      double deepest = 0;
-      for (int i = 0; i < static_cast<int>(capsules.size()); ++i)
-        if (moved >> i & 1)
-          deepest = std::max(deepest, clearance_.Depth(data_, i, played, 0.0).depth_m);
-      return deepest;
-    };
-    // The step from `seed`: true and *q_out when it keeps the pads' bounds.
-    const auto attempt_from = [&](const JointVector& seed, const KeyPoseTargets& bounds,
-                                  JointVector* q_out) {
-      HandClearance::Allowance allowance{};
-      ForwardKinematics(model_, seed, &data_);
-      for (int attempt = 0; attempt < 3; ++attempt) {
-        std::uint32_t stuck = 0;
-        JointVector q = seed;
-        const bool ok = clearance_.Clear(bounds, played, D, options_.ik.tolerance_m, &q,
-                                         &pose->iterations, &allowance, &stuck);
-        if (ok) {
-          *q_out = q;
-          return true;
-        }
-        if (stuck == 0) return false;
-        for (int i = 0; i < static_cast<int>(capsules.size()); ++i) {
-          if (!(stuck >> i & 1)) continue;
-          allowance[i] =
-              std::max(allowance[i],
-                       clearance_.Depth(data_, i, played, options_.clearance.margin_m).depth_m +
-                           options_.clearance.tolerance_m);
-        }
-      }
-      return false;
-    };
-    JointVector q = result->q;
-    double best = INFINITY;
-    if (attempt_from(result->q, bounded, &q)) best = deepest_moved(q);
-    // A free finger caught in a hook (curled down between the keys, its pad above them but its
-    // knuckles inside: the step is local and stalls there; Für Elise's left hand stretching from
-    // E2 to E3, 35 mm deep) clears from another shape of its own: its rest shape, and one
-    // lifted straight (MCP level, PIP and DIP slightly bent). Its pose is the null space's, so
-    // any shape that clears is as good; the one that leaves the least depth is kept. Only at key
-    // frames: a new shape in an in-between frame bent a finger's way to its next key (a C5 in
-    // Für Elise C b came down 1.002 ms early).
-    if (!in_between_ && best > options_.clearance.reseed_depth_m) {
-      for (int shape = 0; shape < 2; ++shape) {
-        JointVector seed = result->q;
-        unsigned moved_fingers = 0;
-        for (int f = 1; f < kNumFingers; ++f) {
-          const int a = FingerFirstJoint(f + 1);
-          if (D[a + 1] == 0 || !(reseedable >> f & 1)) continue;
-          moved_fingers |= 1u << f;
-          for (int k = 1; k < 4; ++k) {
-            const double lifted = k == 1 ? 0.0 : k == 2 ? 0.35 : 0.17;
-            seed[a + k] = std::clamp(shape == 0 ? model_.q_b()[a + k] : lifted,
-                                     model_.lower()[a + k], model_.upper()[a + k]);
-          }
-        }
-        if (moved_fingers == 0) break;
-        // Its free pads are bounded above the keys where the seed puts them, and must be
-        // above the keys where the step leaves them.
-        KeyPoseTargets seed_bounds = targets;
-        ForwardKinematics(model_, seed, &data_);
-        for (int f = 0; f < kNumFingers; ++f) {
-          if (seed_bounds.p_KF[f] || !(moved_fingers >> f & 1)) continue;
-          const Eigen::Vector3d& p = data_.p_KP[f];
-          const double floor = FloorBelow(keyboard_, p.x(), p.z(), options_.clearance_slack_m,
-                                          options_.front_margin_m);
-          if (std::isfinite(floor))
-            seed_bounds.y_KF_min[f] =
-                std::max(seed_bounds.y_KF_min[f].value_or(-INFINITY), floor + options_.clearance_m);
-        }
-        JointVector candidate;
-        if (!attempt_from(seed, seed_bounds, &candidate)) continue;
-        const double depth = deepest_moved(candidate);
-        bool pads_clear = true;
-        for (int f = 0; f < kNumFingers; ++f) {
-          if (targets.p_KF[f] || !(moved_fingers >> f & 1)) continue;
-          const Eigen::Vector3d& p = data_.p_KP[f];
-          pads_clear &= !(p.y() < FloorBelow(keyboard_, p.x(), p.z(), options_.clearance_slack_m,
-                                             options_.front_margin_m) +
-                                      0.5 * options_.clearance_m);
-        }
-        if (!pads_clear) continue;
-        if (depth < best - 1e-4) {
-          best = depth;
-          q = candidate;
-        }
-      }
-    }
-    const bool cleared = std::isfinite(best);
-    ForwardKinematics(model_, result->q, &data_);
-    if (cleared) result->q = q;
-    if (!in_between_) ClearPlayingFingers(bounded, played, result, pose);
-  }
-  ForwardKinematics(model_, result->q, &data_);
-  pose->clearance_depth_m = std::max(0.0, clearance_.Deepest(data_, played, 0.0));
-}
-
-bool PoseSolver::StepOut(const KeyPoseTargets& targets, const PlayedKeys& played,
-                         const JointVector& D, JointVector* q_io, KeyPose* pose) {
-  const std::vector<ClearanceCapsule>& capsules = clearance_.capsules();
-  HandClearance::Allowance allowance{};
-  ForwardKinematics(model_, *q_io, &data_);
-  for (int attempt = 0; attempt < 3; ++attempt) {
-    std::uint32_t stuck = 0;
-    JointVector q = *q_io;
-    if (clearance_.Clear(targets, played, D, options_.ik.tolerance_m, &q, &pose->iterations,
-                         &allowance, &stuck)) {
-      *q_io = q;
-      return true;
-    }
-    if (stuck == 0) return false;
-    for (int i = 0; i < static_cast<int>(capsules.size()); ++i) {
-      if (!(stuck >> i & 1)) continue;
-      allowance[i] = std::max(
-          allowance[i], clearance_.Depth(data_, i, played, options_.clearance.margin_m).depth_m +
-                            options_.clearance.tolerance_m);
-    }
-  }
-  return false;
-}
-
-void PoseSolver::ClearPlayingFingers(const KeyPoseTargets& targets, const PlayedKeys& played,
-                                     IkResult* result, KeyPose* pose) {
-  const std::vector<ClearanceCapsule>& capsules = clearance_.capsules();
-  // The deepest capsule of digit `part` (or of the whole hand, −1) at q, m.
-  const auto deepest = [&](const JointVector& q, int part) {
-    ForwardKinematics(model_, q, &data_);
-    double d = 0;
-    for (int i = 0; i < static_cast<int>(capsules.size()); ++i)
-      if (part < 0 || static_cast<int>(capsules[i].part) == part)
-        d = std::max(d, clearance_.Depth(data_, i, played, 0.0).depth_m);
-    return d;
-  };
-  for (int f = 0; f < kNumFingers && options_.clearance.playing_fingers; ++f) {
-    if (!targets.p_KF[f]) continue;
-    const double before = deepest(result->q, f);
-    if (before <= options_.clearance.tolerance_m) continue;
-    JointVector D = JointVector::Zero();
-    const int a = FingerFirstJoint(f + 1);
-    D.segment<4>(a) = metric_.segment<4>(a);
-    JointVector q = result->q;
-    if (StepOut(targets, played, D, &q, pose) && deepest(q, f) < before - 1e-4) result->q = q;
-  }
-  // Then the whole arm in the null space of every pad target and bound: the palm lowered onto
-  // the keys or turned across them (a chord's middle finger abducted over its neighbour, the
-  // hand collapsed to 10 mm above the keys) cannot be undone by a finger's own joints.
-  if (!options_.clearance.whole_arm) return;
-  const double before = deepest(result->q, -1);
-  if (before <= options_.clearance.tolerance_m) return;
-  JointVector q = result->q;
-  if (StepOut(targets, played, metric_, &q, pose) && deepest(q, -1) < before - 1e-4) result->q = q;
-}
-
-IkResult PoseSolver::Clear(KeyPoseTargets* targets_io, IkResult result, double clearance_m,
-                           double slack_m, bool height_only, KeyPose* pose) {
-  KeyPoseTargets& targets = *targets_io;
-  for (int pass = 0; pass < options_.max_clearance_passes; ++pass) {
-    ForwardKinematics(model_, result.q, &data_);
-    bool added = false;
-    for (int f = 0; f < kNumFingers; ++f) {
-      if (targets.p_KF[f]) continue;
-      const Eigen::Vector3d& p = data_.p_KP[f];
-      const double floor =
-          FloorBelow(keyboard_, p.x(), p.z(), slack_m, options_.front_margin_m) + clearance_m;
-      if (p.y() >= floor - 1e-6) continue;
-      // A bounded pad that slid over a higher key gets that key's floor.
-      if (targets.y_KF_min[f] && *targets.y_KF_min[f] >= floor - 1e-6) continue;
-      if (!targets.y_KF_min[f]) ++pose->pinned;
-      if (height_only) {
-        targets.y_KF_min[f] = floor;
-      } else {
-        targets.p_KF[f] = Eigen::Vector3d(p.x(), floor, p.z());
-      }
-      added = true;
-    }
-    if (!added) break;
-    // From here only: a pin out of reach from the free solution falls back to the height-only
-    // bound (Solve), not to a solve from q_b, which reaches it in another arm configuration
-    // (1.8 rad away for an 11 mm descent; the interpolation to it pressed F4 60 ms early:
-    // Mozart's sonata facile at 128.64 s, method A, group b).
-    result = Ik(targets, result.q, /*restart=*/false);
-    pose->iterations += result.iterations;
-  }
-  return result;
 }
 
 IkResult PoseSolver::Ik(const KeyPoseTargets& targets, const JointVector& q0, bool restart) {
@@ -769,47 +429,6 @@ double PoseSolver::WorstEntry(const KeyFrame& fa, const KeyPose& a, const KeyFra
   return hand_worst;
 }
 
-// The in-between frame at fraction s from fa to fb. A finger that stays put keeps its role; a
-// moving one travels the straight line between its two targets in x and z, lifted clear of
-// every key under it and of the keys at either end (clearance_m above the highest top within
-// slack_m sideways): the straight line from one pressed key to the next runs through the keys
-// between them, and a finger changing keys travels above them (it comes out of one key and down
-// into the next).
-KeyFrame Between(const Keyboard& keyboard, const KeyFrame& fa, const KeyFrame& fb, double s,
-                 double clearance_m, double slack_m, double front_margin_m, double strike_s) {
-  KeyFrame f;
-  f.time_s = (1 - s) * fa.time_s + s * fb.time_s;
-  for (int i = 0; i < kNumFingers; ++i) {
-    const FingerTarget& a = fa.fingers[i];
-    const FingerTarget& b = fb.fingers[i];
-    if (a.role == FingerRole::kFree || b.role == FingerRole::kFree) continue;
-    const bool same = a.note == b.note && a.p_KF == b.p_KF;
-    // Down onto its key (pre-keying to keying) or up from it (releasing): a line over its key.
-    // (An in-between target carries the note it travels to, wherever it is.)
-    const bool own = a.note == b.note && Keyboard::HasKey(b.pitch) &&
-                     keyboard.key(b.pitch).ContainsTop(a.p_KF.x(), a.p_KF.z());
-    // Exactly b's target when staying: (1 − s) a + s a is not a in floating point.
-    Eigen::Vector3d p = same ? b.p_KF : Eigen::Vector3d((1 - s) * a.p_KF + s * b.p_KF);
-    // A strike without pre-keying stays above the keys until strike_s before its onset.
-    const bool early_strike = b.role == FingerRole::kKeying &&
-                              !(a.role == FingerRole::kPreKeying && a.note == b.note) &&
-                              fb.time_s - f.time_s > strike_s;
-    if (!own || early_strike) {
-      // Over the higher of the two keys too, so that it comes down onto a black key from above.
-      double floor = FloorBelow(keyboard, p.x(), p.z(), slack_m, front_margin_m);
-      for (int pitch : {a.pitch, b.pitch})
-        if (Keyboard::HasKey(pitch)) floor = std::max(floor, keyboard.key(pitch).top_y);
-      p.y() = std::max(p.y(), floor + clearance_m);
-    }
-    // On the way down from a pre-keying frame it is still the paper's approach.
-    const FingerRole role = same                                      ? b.role
-                            : own && a.role == FingerRole::kPreKeying ? FingerRole::kPreKeying
-                                                                      : FingerRole::kTransit;
-    f.fingers[i] = {role, b.pitch, b.note, p};
-  }
-  return f;
-}
-
 void PoseSolver::Refine(const KeyFrame& fa, const KeyPose& a, const KeyFrame& fb, const KeyPose& b,
                         int depth, std::vector<KeyFrame>* frames, std::vector<KeyPose>* poses) {
   double s = 0.5;
@@ -838,13 +457,13 @@ void PoseSolver::Refine(const KeyFrame& fa, const KeyPose& a, const KeyFrame& fb
   Refine(mid, pose, fb, b, depth + 1, frames, poses);
 }
 
-}  // namespace
+}  // namespace key_poses_internal
 
 std::vector<KeyPose> SolveKeyPoses(const ArmModel& model, const Keyboard& keyboard,
                                    std::vector<KeyFrame>* frames, const JointVector& q_start,
                                    const KeyPoseOptions& options,
                                    std::vector<std::string>* warnings) {
-  PoseSolver solver(model, keyboard, options, warnings);
+  key_poses_internal::PoseSolver solver(model, keyboard, options, warnings);
   std::vector<KeyPose> poses;
   std::vector<KeyFrame> out;
   poses.reserve(frames->size());
