@@ -30,7 +30,7 @@ if(PH_BENCHMARKS)
   target_link_libraries(raytrace_benchmark PRIVATE ph_raytrace_test_scenes benchmark::benchmark)
   ph_target_defaults(raytrace_benchmark)
   # Not a Google Benchmark: one measurement of error against a reference at equal time.
-  add_executable(raytrace_denoise_benchmark denoise_benchmark.cpp)
+  add_executable(raytrace_denoise_benchmark denoise_benchmark.cpp image_compare.cpp)
   target_link_libraries(raytrace_denoise_benchmark PRIVATE ph_raytrace_test_scenes PkgConfig::OIIO)
   ph_target_defaults(raytrace_denoise_benchmark)
 endif()
