@@ -19,8 +19,9 @@ struct Exit {
 };
 
 // The nearest way out of `key` for p, which is inside its top-face prism (not through the
-// bottom: skin never comes from below).
-Exit NearestExit(const solver::Key& key, const Eigen::Vector3d& p) {
+// bottom: skin never comes from below); `outline` is the key's Key::Outline().
+Exit NearestExit(const solver::Key& key, const std::vector<Eigen::Vector2d>& outline,
+                 const Eigen::Vector3d& p) {
   Exit best;
   best.depth = key.top_y - p.y();
   best.to = {p.x(), key.top_y + kBeyond, p.z()};
@@ -41,7 +42,6 @@ Exit NearestExit(const solver::Key& key, const Eigen::Vector3d& p) {
     return best;
   }
   // A white key's outline is one polygon (the notches included): its nearest edge point.
-  const std::vector<Eigen::Vector2d> outline = key.Outline();
   const Eigen::Vector2d xz(p.x(), p.z());
   for (size_t e = 0; e < outline.size(); ++e) {
     const Eigen::Vector2d a = outline[e], b = outline[(e + 1) % outline.size()];
@@ -72,6 +72,7 @@ KeyContact::KeyContact(const solver::Keyboard& keyboard) : keyboard_(keyboard) {
   keys_by_slot_.resize(slots);
   for (int i = 0; i < solver::kNumKeys; ++i) {
     const solver::Key& key = keyboard.keys()[i];
+    outlines_[i] = key.Outline();
     const double x0 = std::min(key.front_x_min, key.back_x_min);
     const double x1 = std::max(key.front_x_max, key.back_x_max);
     const int s0 = std::max(0, static_cast<int>(std::floor(x0 / w)));
@@ -103,7 +104,7 @@ int KeyContact::Resolve(const std::array<double, solver::kNumKeys>& depressions,
         const solver::Key& key = keyboard_.keys()[k];
         if (depressions[k] != 0 || !Inside(key, p)) continue;
         inside_any = true;
-        const Exit exit = NearestExit(key, p);
+        const Exit exit = NearestExit(key, outlines_[k], p);
         if (exit.depth > max_depth_m) continue;
         p = exit.to;
         changed = true;

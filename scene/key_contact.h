@@ -28,7 +28,8 @@ class KeyContact {
   const solver::Keyboard& keyboard_;
   // By white slot (x in [i·W, (i+1)·W)): the keys whose top face overlaps it, index pitch − 21.
   std::vector<std::vector<int>> keys_by_slot_;
-  float top_y_ = 0, bottom_y_ = 0, back_z_ = 0;  // of all the keys together
+  std::array<std::vector<Eigen::Vector2d>, solver::kNumKeys> outlines_;  // Key::Outline()
+  float top_y_ = 0, bottom_y_ = 0, back_z_ = 0;                          // of all the keys together
 };
 
 }  // namespace ph::scene
