@@ -446,7 +446,22 @@ void PoseSolver::Refine(const KeyFrame& fa, const KeyPose& a, const KeyFrame& fb
     for (int f = 0; f < kNumFingers; ++f)
       if (fa.fingers[f].role == FingerRole::kFree && fb.fingers[f].role == FingerRole::kFree)
         movable_ |= 1u << f;
-  KeyPose pose = Solve(mid, JointVector((1 - s) * a.q + s * b.q));
+  const JointVector q_mid = (1 - s) * a.q + s * b.q;
+  KeyPose pose = Solve(mid, q_mid);
+  // The shape's floors may swing the arm about the held pads into another configuration, and
+  // the next in-between frame back (KeyPoseOptions::finger_shape_in_between_arm_rad): such a
+  // frame is solved again without the shape and the smaller swing kept.
+  const auto swing = [&](const JointVector& q) {
+    return (q - q_mid).head<kWristDeviation + 1>().cwiseAbs().maxCoeff();
+  };
+  if (options_.finger_shape && options_.finger_shape_in_between &&
+      swing(pose.q) > options_.finger_shape_in_between_arm_rad) {
+    shape_in_between_ = false;
+    KeyPose plain = Solve(mid, q_mid);
+    shape_in_between_ = true;
+    plain.iterations += pose.iterations;
+    if (swing(plain.q) < swing(pose.q)) pose = plain;
+  }
   in_between_ = false;
   movable_ = (1u << kNumFingers) - 1;
   FreeDropped(&mid);

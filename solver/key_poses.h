@@ -115,6 +115,16 @@ struct KeyPoseOptions {
   double finger_shape_margin_m = 0.001;
   int finger_shape_passes = 3;
   bool finger_shape_in_between = true;
+  // An in-between frame whose shaped solution moves an arm joint (shoulder to wrist) more than
+  // this from the interpolated pose it starts from is solved again without the shape, and the
+  // smaller move kept. With two or three pads held the shape's floors can turn the arm about them
+  // into another configuration (20–27° at the shoulder, forearm and wrist), and the next
+  // in-between frame back: poses a millisecond apart alternated, the joint-space line between
+  // them left the held pads, and keys came up and went down again. The corpus Für Elise (method
+  // C, group b, with hand_clearance) struck 10 notes 1.5–96 ms off; with this bound none is 1 ms
+  // off (2°: 1 false press; 4°: 1; 8°: none). Measured on scene_frame_test, frames with skin in
+  // an unplayed key: Für Elise 185 → 200, K. 545 137 → 139, the chords 483 → 483.
+  double finger_shape_in_between_arm_rad = 0.14;
   // MCP 40 mm: a pianist's knuckles are 40–60 mm above the keys' fronts; DIP 10 mm above the pad
   // is the distal phalanx about 30° from the key (its bone; the pad is 4.8 mm palmar of it), PIP
   // 20 mm: the middle phalanx steeper still. One setting measured, not tuned.

@@ -15,7 +15,8 @@ namespace ph::solver::key_poses_internal {
 
 IkResult PoseSolver::Shape(KeyPoseTargets* targets_io, const PlayedKeys& played, IkResult result,
                            KeyPose* pose) {
-  if (!options_.finger_shape || (in_between_ && !options_.finger_shape_in_between) ||
+  if (!options_.finger_shape ||
+      (in_between_ && !(options_.finger_shape_in_between && shape_in_between_)) ||
       result.status != IkStatus::kConverged)
     return result;
   for (int pass = 0; pass < options_.finger_shape_passes; ++pass) {

@@ -90,6 +90,9 @@ class PoseSolver {
   IkWorkspace ws_;
   ArmData data_;
   bool in_between_ = false;  // solving an in-between frame
+  // The in-between frame being solved keeps the hand's shape (KeyPoseOptions::
+  // finger_shape_in_between; Refine turns it off for a frame the shape would swing the arm in).
+  bool shape_in_between_ = true;
   // The fingers ClearHand may move (bit f for finger f + 1): all at a key frame; in an
   // in-between frame only those free at both its ends, so that no finger's way to a key bends.
   unsigned movable_ = (1u << kNumFingers) - 1;

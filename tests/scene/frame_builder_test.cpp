@@ -548,10 +548,13 @@ TEST_P(FrameBuilderTest, PadsTrackTheModelAndKeysOnlyMoveWhenPlayed) {
   // a finger's side flattens against the wall of the key beside its own. Frames with skin in an
   // unplayed key: Für Elise 485 → 185, K. 545 294 → 137, the chords 487 → 483 (the chords' are
   // 5–11 mm deep: the hand held low over three pads). What is left is deeper than the skin gives,
-  // and is the pose's. The bounds below are what is reached, to keep it from getting worse.
+  // and is the pose's. An in-between frame that the shape would swing the arm in goes without it
+  // (KeyPoseOptions::finger_shape_in_between_arm_rad: such swings struck notes of the corpus Für
+  // Elise up to 96 ms early): Für Elise 185 → 200 (deepest 29.1 → 26.8 mm), K. 545 137 → 139.
+  // The bounds below are what is reached, to keep it from getting worse.
   const std::map<std::string, ContactBound> bounds = {
-      {"fur_elise", {185, 29.2, 101, 29.2}},
-      {"k545_opening", {137, 18.9, 108, 12.8}},
+      {"fur_elise", {200, 26.9, 103, 26.9}},
+      {"k545_opening", {139, 18.9, 108, 12.8}},
       {"chord_progression", {483, 10.3, 35, 6.3}},
   };
   const ContactBound& bound = bounds.at(GetParam());

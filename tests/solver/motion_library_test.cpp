@@ -138,6 +138,7 @@ struct CorpusCase {
   long max_false_presses;
   int max_notes_over_1ms;
   double max_onset_error_s;
+  bool hand_clearance = false;  // with finger_shape, as LibraryMotionTest's _clear patterns
 };
 
 std::string CorpusName(const ::testing::TestParamInfo<CorpusCase>& info) {
@@ -145,7 +146,7 @@ std::string CorpusName(const ::testing::TestParamInfo<CorpusCase>& info) {
   file = file.substr(file.rfind('/') + 1);
   file = file.substr(0, file.find('.'));
   return file + "_" + "ABCD"[static_cast<int>(info.param.method)] +
-         (info.param.pre_keying ? "b" : "a");
+         (info.param.pre_keying ? "b" : "a") + (info.param.hand_clearance ? "_clear" : "");
 }
 
 class CorpusMotionTest : public ::testing::TestWithParam<CorpusCase> {};
@@ -153,8 +154,8 @@ class CorpusMotionTest : public ::testing::TestWithParam<CorpusCase> {};
 TEST_P(CorpusMotionTest, PlaysTheNotes) {
   PH_REQUIRE_CORPUS();
   const CorpusCase c = GetParam();
-  // The pads' bounds alone, as LibraryMotionTest's patterns without _clear.
-  const MotionMetrics m = PlayScore(testing::CorpusDir() / c.path, c.method, c.pre_keying, false);
+  const MotionMetrics m =
+      PlayScore(testing::CorpusDir() / c.path, c.method, c.pre_keying, c.hand_clearance);
   std::printf("%s %s%c: F1 %.4f onset max %.3f ms false %ld\n", c.path, ToString(c.method).c_str(),
               c.pre_keying ? 'b' : 'a', m.f1, 1e3 * m.max_abs_onset_error_s, m.false_presses);
   EXPECT_EQ(m.limit_violations, 0);
@@ -189,7 +190,15 @@ INSTANTIATE_TEST_SUITE_P(
                       CorpusCase{kSonfacile, IkMethod::kPrior, false, 0.99, 0, 0, 1e-3},
                       CorpusCase{kSonfacile, IkMethod::kPrior, true, 0.99, 0, 0, 1e-3},
                       CorpusCase{kSonfacile, IkMethod::kWeightedPrior, false, 0.99, 0, 0, 1e-3},
-                      CorpusCase{kSonfacile, IkMethod::kWeightedPrior, true, 0.99, 0, 0, 1e-3}),
+                      CorpusCase{kSonfacile, IkMethod::kWeightedPrior, true, 0.99, 0, 0, 1e-3},
+                      // The rest of the hand kept out of the keys too (method C, as the scene's
+                      // test renders it). Its in-between frames once swung the arm about the held
+                      // pads and back a millisecond later, and struck 10 notes 1.5–96 ms off
+                      // (KeyPoseOptions::finger_shape_in_between_arm_rad). The sonata's C b with
+                      // it has a pose out of reach (F1 0.9897), and is not held here.
+                      CorpusCase{kFurElise, IkMethod::kPrior, false, 0.99, 0, 0, 1e-3, true},
+                      CorpusCase{kFurElise, IkMethod::kPrior, true, 0.99, 0, 0, 1e-3, true},
+                      CorpusCase{kSonfacile, IkMethod::kPrior, false, 0.99, 0, 0, 1e-3, true}),
     CorpusName);
 
 }  // namespace
