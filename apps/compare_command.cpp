@@ -303,6 +303,10 @@ void AddCompareCommand(CLI::App& app) {
   cmd->add_option("--hand", f->motion.hand_config, "Arm-hand model file (config/hand/*.toml)")
       ->check(CLI::ExistingFile);
   cmd->add_flag("--ignore-given", f->motion.ignore_given, "Drop the score's fingers");
+  f->motion.clearance = false;  // the paper's eight patterns as published, unless asked
+  cmd->add_flag("--clearance,!--no-clearance", f->motion.clearance,
+                "Keep the whole hand out of the keys it does not play in all eight patterns "
+                "(default: off, the paper's methods as published)");
   cmd->add_option("--preset", f->preset, "Resolution, samples and fps: test, preview or film")
       ->check(CLI::IsMember({"test", "preview", "film"}))
       ->capture_default_str();

@@ -149,6 +149,9 @@ void AddExportCommand(CLI::App& app) {
   cmd->add_option("--hand", c.hand_config, "Arm-hand model file (config/hand/*.toml)")
       ->check(CLI::ExistingFile);
   cmd->add_flag("--ignore-given", c.ignore_given, "Drop the score's fingers and choose all");
+  cmd->add_flag("--clearance,!--no-clearance", c.clearance,
+                "Keep the whole hand out of the keys it does not play, not only the fingertips "
+                "(default; --no-clearance: the paper's method alone)");
   cmd->add_option("--gltf", flags->gltf, "Binary glTF 2.0 file (.glb) to write");
   cmd->add_option("--json", flags->json, "Per-frame JSON table to write");
   cmd->add_option("--csv", flags->csv, "Per-frame CSV table to write (and FILE.config.json)");

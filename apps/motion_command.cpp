@@ -162,6 +162,9 @@ void AddMotionCommand(CLI::App& app) {
   cmd->add_option("--hand", c.hand_config, "Arm-hand model file (config/hand/*.toml)")
       ->check(CLI::ExistingFile);
   cmd->add_flag("--ignore-given", c.ignore_given, "Drop the score's fingers and choose all");
+  cmd->add_flag("--clearance,!--no-clearance", c.clearance,
+                "Keep the whole hand out of the keys it does not play, not only the fingertips "
+                "(default; --no-clearance: the paper's method alone)");
   cmd->add_flag("--csv", flags->csv,
                 "Write a flat CSV table (one row a frame) and OUTPUT.config.json beside it");
   cmd->add_option("-o,--output", flags->output, "Output file")->required();

@@ -27,6 +27,8 @@ solver::MotionOptions ToMotionOptions(const MotionConfig& config) {
     throw Error("unknown key-frame group '" + config.keyframes + "'; use a or b");
   o.key_frames.pre_keying = config.keyframes == "b";
   o.interpolation = solver::ParseInterpolation(config.interp);
+  o.key_poses.hand_clearance = config.clearance;
+  o.key_poses.finger_shape = config.clearance;
   return o;
 }
 
@@ -80,6 +82,7 @@ json ConfigJson(const MotionConfig& c, const solver::MotionOptions& o) {
           {"fps", c.fps},
           {"hand_config", c.hand_config},
           {"ignore_given", c.ignore_given},
+          {"clearance", c.clearance},
           {"key_frames",
            {{"pre_keying", k.pre_keying},
             {"pre_keying_s", k.pre_keying_s},
@@ -185,6 +188,8 @@ LoadedMotion ReadMotionFile(const std::string& path) {
     out.config.interp = c.at("interp").get<std::string>();
     out.config.fps = c.at("fps").get<double>();
     out.config.hand_config = c.at("hand_config").get<std::string>();
+    // Files written before the option were made without it.
+    out.config.clearance = c.contains("clearance") && c.at("clearance").get<bool>();
     // Written by `compare --sigma`; `motion` uses the hand file's.
     if (c.contains("prior_covariance"))
       out.config.prior_covariance = c.at("prior_covariance").get<std::string>();

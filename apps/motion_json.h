@@ -26,6 +26,11 @@ struct MotionConfig {
   // "anatomical" | "identity" over the hand file's prior covariance; empty: the file's.
   std::string prior_covariance;
   bool ignore_given = false;
+  // The whole hand kept out of the keys it does not play, not only the pads
+  // (KeyPoseOptions::hand_clearance with finger_shape): what the scene's tests hold. Off, the
+  // paper's method alone, whose knuckles and free fingers go through the keys beside the played
+  // ones (scene_frame_test measured 2–6 times the frames with skin in a key).
+  bool clearance = true;
 };
 
 // "A".."D" → IkMethod; ph::Error otherwise.

@@ -274,6 +274,7 @@ void Run(RenderFlags f) {
                      {"method", f.motion.method},
                      {"keyframes", f.motion.keyframes},
                      {"interp", f.motion.interp},
+                     {"clearance", f.motion.clearance ? "on" : "off"},
                      {"maxDepth", std::to_string(max_depth)},
                      {"denoise", denoise ? "on" : "off"},
                      {"skin", surface_skin ? "surface" : "subsurface"},
@@ -349,6 +350,9 @@ void AddRenderCommand(CLI::App& app) {
   cmd->add_option("--hand", f->motion.hand_config, "Arm-hand model file (config/hand/*.toml)")
       ->check(CLI::ExistingFile);
   cmd->add_flag("--ignore-given", f->motion.ignore_given, "Drop the score's fingers");
+  cmd->add_flag("--clearance,!--no-clearance", f->motion.clearance,
+                "Keep the whole hand out of the keys it does not play, not only the fingertips "
+                "(default; --no-clearance: the paper's method alone)");
   cmd->add_option("--fps", f->fps, "Frames per second (default: the preset's)")
       ->check(CLI::Range(1.0, 240.0));
   cmd->add_option("--resolution", f->resolution, "Image size WxH (default: the preset's)");

@@ -76,8 +76,10 @@ TEST(CompareCommand, TheMetricsTableEqualsPianohandsMetricsForEachPattern) {
     fs::path motion = dir / "cmp" / p / "motion.json";
     if (independently) {
       motion = dir / (std::string(p) + ".json");
+      // compare renders the paper's patterns as published; `motion` keeps the hand clear.
       ASSERT_EQ(RunProgram("motion " + Score().string() + " --method " + std::string(1, p[0]) +
-                               " --keyframes " + std::string(1, p[1]) + " -o " + motion.string(),
+                               " --keyframes " + std::string(1, p[1]) + " --no-clearance -o " +
+                               motion.string(),
                            log),
                 0)
           << testing::ReadFile(log);

@@ -47,6 +47,9 @@ TEST(MotionMetricsCommandTest, FileMetricsEqualTheInMemoryOnes) {
   solver::MotionOptions o;
   o.key_poses.ik.method = solver::IkMethod::kWeighted;
   o.key_frames.pre_keying = false;
+  // The command's default: the whole hand kept out of the keys (MotionConfig::clearance).
+  o.key_poses.hand_clearance = true;
+  o.key_poses.finger_shape = true;
   const solver::BuiltMotion built = solver::BuildMotion(p, left, right, keyboard, o);
   solver::MetricsOptions mo;
   mo.fps = 50;

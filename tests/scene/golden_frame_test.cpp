@@ -24,6 +24,9 @@ class GoldenFrame : public ::testing::Test {
     solver::AssignFingering(*performance_);
     solver::MotionOptions options;
     options.key_poses.ik.method = solver::IkMethod::kPrior;
+    // As `pianohands render` makes it (MotionConfig::clearance).
+    options.key_poses.hand_clearance = true;
+    options.key_poses.finger_shape = true;
     built_ = new solver::BuiltMotion(
         solver::BuildMotion(*performance_, left_, right_, solver::DefaultKeyboard(), options));
     const FrameBuilderOptions frame_options;
