@@ -29,7 +29,8 @@ struct MotionConfig {
   // The whole hand kept out of the keys it does not play, not only the pads
   // (KeyPoseOptions::hand_clearance with finger_shape): what the scene's tests hold. Off, the
   // paper's method alone, whose knuckles and free fingers go through the keys beside the played
-  // ones (scene_frame_test measured 2–6 times the frames with skin in a key).
+  // ones: frames with skin in an unplayed key (scene_frame_test's measure), off → on, Für Elise
+  // 1101 → 200 of 1260, K. 545 620 → 139 of 660, the chords 497 → 483 of 499.
   bool clearance = true;
 };
 
