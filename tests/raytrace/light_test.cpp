@@ -79,6 +79,30 @@ TEST(Lights, EnvironmentMapPdfMatchesAndFindsTheSun) {
   EXPECT_GT(sky->Le({0, 1, 0}, {}).z, sky->Le({0, -1, 0}, {}).z);
 }
 
+// The gradient is sampled by height alone: the pdf matches Pdf and follows the radiance's
+// luminance to within the table's bins.
+TEST(Lights, GradientEnvironmentSamplesInProportionToItsRadiance) {
+  const auto sky = MakeGradientEnvironment(Color(0.2f, 0.3f, 1), Color(1), Color(0.1f));
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> uni(0, 1);
+  // ∫ luminance dω, by uniform directions.
+  double power = 0;
+  const int n = 200000;
+  for (int i = 0; i < n; ++i) {
+    const Vec3 w = SampleUniformSphere({uni(rng), uni(rng)});
+    power += Luminance(sky->Le(w, {})) / UniformSpherePdf() / n;
+  }
+  for (int i = 0; i < 2000; ++i) {
+    const auto s = sky->Sample(Vec3(0), {uni(rng), uni(rng)});
+    ASSERT_TRUE(s);
+    EXPECT_NEAR(Length(s->wi), 1, 1e-5f);
+    EXPECT_NEAR(sky->Pdf(Vec3(0), s->wi, {}), s->pdf, 1e-5f * s->pdf);
+    const double ratio = s->pdf * power / Luminance(s->L);
+    EXPECT_GT(ratio, 0.8);
+    EXPECT_LT(ratio, 1.25) << s->wi.y;
+  }
+}
+
 TEST(Lights, EquirectMappingRoundTrips) {
   for (const Vec3& d : {Vec3(0, 0, -1), Vec3(1, 0, 0), Normalize(Vec3(0.3f, 0.5f, 0.8f))}) {
     const Vec3 back = EquirectToDirection(DirectionToEquirect(d));
