@@ -139,6 +139,16 @@ class Bsdf {
   }
   Color EvalPdf(const Outgoing& wo, const Vec3& wi, float* pdf) const;
   std::optional<BsdfSample> Sample(const Outgoing& wo, float uc, Vec2 u) const;
+  // The unit normal of the hemisphere about the shading normal on wo's side when the lobe
+  // only reflects (diffuse, conductor, clear coat): f is zero for any wi outside it. Zero
+  // when the lobe also transmits.
+  Vec3 ReflectionHemisphere(const Outgoing& wo) const {
+    if (std::holds_alternative<DielectricLobe>(lobe_) ||
+        std::holds_alternative<ThinDielectricLobe>(lobe_)) {
+      return Vec3(0);
+    }
+    return wo.local.z < 0 ? -frame_.n : frame_.n;
+  }
   // True when every lobe is a delta: light sampling cannot help.
   bool IsSpecular() const;
   // Hemispherical reflectance estimate for the albedo AOV (a colour in [0, 1]).

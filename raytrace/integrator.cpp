@@ -58,6 +58,9 @@ Color TracePath(const Scene& scene, Ray ray, Sampler& sampler, const PathOptions
   bool specular = true;
   float prev_pdf = 0;
   Vec3 prev_p;
+  // The previous vertex's reflection hemisphere (Bsdf::ReflectionHemisphere), which its light
+  // samples of infinite lights were folded onto: their pdf for MIS is the folded one.
+  Vec3 prev_hemisphere(0);
   // The first light sample of the first hit is still to be recorded in first->visibility.
   bool record_visibility = first != nullptr;
 
@@ -71,7 +74,10 @@ Color TracePath(const Scene& scene, Ray ray, Sampler& sampler, const PathOptions
     auto add_emission = [&](const Light& light, const Color& le, const LightHit& lh) {
       if (IsBlack(le)) return;
       float w = 1;
-      if (!specular) w = PowerHeuristic(prev_pdf, select_pdf * light.Pdf(prev_p, ray.d, lh));
+      if (!specular) {
+        w = PowerHeuristic(prev_pdf,
+                           select_pdf * light.PdfHemisphere(prev_p, prev_hemisphere, ray.d, lh));
+      }
       radiance += beta * le * w;
     };
     if (light_hit.light >= 0) {
@@ -120,9 +126,10 @@ Color TracePath(const Scene& scene, Ray ray, Sampler& sampler, const PathOptions
     // `visibility_weight` is what reaching the light adds to first->visibility (0: nothing).
     // Inlined: as a call it spent ~30 instructions a light sample saving and restoring registers.
     auto sample_light = [&](const Bsdf& b, const SurfaceHit& at, const Bsdf::Outgoing& wo_at,
-                            int li, float visibility_weight) __attribute__((always_inline)) {
+                            const Vec3& hemisphere, int li, float visibility_weight)
+        __attribute__((always_inline)) {
       const Light& light = *lights[li];
-      const auto ls = light.Sample(at.p, sampler.Get2D());
+      const auto ls = light.SampleHemisphere(at.p, hemisphere, sampler.Get2D());
       if (!ls || IsBlack(ls->L) || !(ls->pdf > 0)) return;
       float bsdf_pdf;
       const Color f = b.EvalPdf(wo_at, ls->wi, &bsdf_pdf) * AbsDot(ls->wi, at.ns);
@@ -142,12 +149,13 @@ Color TracePath(const Scene& scene, Ray ray, Sampler& sampler, const PathOptions
       // reached, the same in the mean as one uniformly chosen light reached or not.
       const bool record = std::exchange(record_visibility, false) && segments == 1;
       if (b.IsSpecular() || num_lights == 0) return;
+      const Vec3 hemisphere = b.ReflectionHemisphere(wo_at);
       if (all_lights) {
         for (int li = 0; li < num_lights; ++li)
-          sample_light(b, at, wo_at, li, record ? 1.0f / num_lights : 0.0f);
+          sample_light(b, at, wo_at, hemisphere, li, record ? 1.0f / num_lights : 0.0f);
       } else {
         const int li = std::min(static_cast<int>(sampler.Get1D() * num_lights), num_lights - 1);
-        sample_light(b, at, wo_at, li, record ? 1.0f : 0.0f);
+        sample_light(b, at, wo_at, hemisphere, li, record ? 1.0f : 0.0f);
       }
     };
 
@@ -187,6 +195,7 @@ Color TracePath(const Scene& scene, Ray ray, Sampler& sampler, const PathOptions
     specular = bs->IsSpecular();
     prev_pdf = bs->pdf;
     prev_p = hit->p;
+    prev_hemisphere = bsdf.ReflectionHemisphere(out);
     if (bs->IsTransmission()) eta_scale *= bs->eta * bs->eta;
     ray = Ray{OffsetRayOrigin(hit->p, hit->ng, bs->wi), bs->wi, kFar, ray.time};
 

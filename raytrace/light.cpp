@@ -196,6 +196,29 @@ void CheckRadiance(const Color& l, const char* what) {
 
 }  // namespace
 
+std::optional<LightSample> Light::SampleHemisphere(const Vec3& p, const Vec3& n, Vec2 u) const {
+  auto ls = Sample(p, u);
+  if (!ls || ls->delta || !IsInfinite() || (n.x == 0 && n.y == 0 && n.z == 0)) return ls;
+  // w and its mirror image are the two directions that fold onto the same one.
+  const float c = Dot(ls->wi, n);
+  const Vec3 mirrored = ls->wi - (2 * c) * n;
+  const float pdf_mirrored = Pdf(p, mirrored, {});
+  if (c < 0) {
+    ls->wi = mirrored;
+    ls->L = Le(mirrored, {});
+  }
+  ls->pdf += pdf_mirrored;
+  return ls;
+}
+
+float Light::PdfHemisphere(const Vec3& p, const Vec3& n, const Vec3& wi,
+                           const LightHit& hit) const {
+  if (!IsInfinite() || (n.x == 0 && n.y == 0 && n.z == 0)) return Pdf(p, wi, hit);
+  const float c = Dot(wi, n);
+  if (!(c > 0)) return 0;
+  return Pdf(p, wi, hit) + Pdf(p, wi - (2 * c) * n, hit);
+}
+
 std::unique_ptr<Light> MakeRectLight(const Vec3& corner, const Vec3& edge_u, const Vec3& edge_v,
                                      const Color& radiance) {
   CheckRadiance(radiance, "rectangle light");

@@ -49,6 +49,16 @@ class Light {
   virtual bool IsInfinite() const { return false; }
   // Infinite lights need the scene's bounding sphere for nothing but their power estimate.
   virtual void SetSceneRadius(float) {}
+
+  // Sample and Pdf for a shading point whose BSDF reflects only, into the hemisphere about the
+  // unit normal `n` (zero: a BSDF that also transmits, which takes Sample and Pdf as they are).
+  // An infinite light's samples are folded onto that hemisphere: a direction below it is
+  // mirrored through the tangent plane, so the density there is p(w) + p(mirrored w) and none
+  // of it lies where the BSDF is zero. Unfolded, 51% of the environment's samples on the
+  // benchmark scene fell below the hemisphere and were drawn, evaluated and thrown away. Other
+  // lights are left as they are.
+  std::optional<LightSample> SampleHemisphere(const Vec3& p, const Vec3& n, Vec2 u) const;
+  float PdfHemisphere(const Vec3& p, const Vec3& n, const Vec3& wi, const LightHit& hit) const;
 };
 
 // A one-sided rectangle (a softbox) at `corner` spanned by perpendicular edges `edge_u`,

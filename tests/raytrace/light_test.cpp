@@ -103,6 +103,53 @@ TEST(Lights, GradientEnvironmentSamplesInProportionToItsRadiance) {
   }
 }
 
+// Folded onto a hemisphere, an infinite light's samples lie in it, their pdf matches
+// PdfHemisphere, and that pdf integrates to one over the hemisphere (zero below it). Area
+// lights are not folded.
+TEST(Lights, SamplesFoldedOntoAHemisphereMatchTheirPdf) {
+  const auto sky = MakeGradientEnvironment(Color(0.2f, 0.3f, 1), Color(1), Color(0.1f));
+  const int w = 64, h = 32;
+  std::vector<Color> rgb(w * h, Color(0.1f));
+  rgb[20 * w + 40] = Color(50);  // below the horizon
+  const auto map = MakeEnvironmentMap(w, h, rgb);
+  const auto cone = MakeDistantLight(Normalize(Vec3(0.3f, -1, 0.2f)), 0.2f, Color(2));
+  const auto rect = MakeRectLight({-0.5f, 1, -0.5f}, {1, 0, 0}, {0, 0, 1}, Color(1));
+  std::mt19937 rng(6);
+  std::uniform_real_distribution<float> uni(0, 1);
+  const Vec3 p(0.1f, 0, 0);
+  for (const Vec3& n : {Vec3(0, 1, 0), Normalize(Vec3(0.5f, -0.2f, 0.8f)), Vec3(0, -1, 0)}) {
+    for (const Light* light : {sky.get(), map.get(), cone.get()}) {
+      for (int i = 0; i < 500; ++i) {
+        const auto s = light->SampleHemisphere(p, n, {uni(rng), uni(rng)});
+        ASSERT_TRUE(s);
+        EXPECT_GE(Dot(s->wi, n), 0);
+        EXPECT_NEAR(light->PdfHemisphere(p, n, s->wi, {}), s->pdf, 2e-3f * s->pdf);
+        EXPECT_EQ(light->Le(s->wi, {}).x, s->L.x);
+      }
+      double sum = 0;
+      const int m = 200000;
+      for (int i = 0; i < m; ++i) {
+        const Vec3 d = SampleUniformSphere({uni(rng), uni(rng)});
+        const float pdf = light->PdfHemisphere(p, n, d, {});
+        if (Dot(d, n) < 0) {
+          EXPECT_EQ(pdf, 0);
+        }
+        sum += pdf / UniformSpherePdf() / m;
+      }
+      EXPECT_NEAR(sum, 1, light == cone.get() ? 0.1 : 0.03);
+    }
+    // An area light's samples and pdf are its own.
+    const auto a = rect->Sample(p, {0.3f, 0.6f}), b = rect->SampleHemisphere(p, n, {0.3f, 0.6f});
+    ASSERT_TRUE(a && b);
+    EXPECT_EQ(a->pdf, b->pdf);
+    EXPECT_EQ(a->wi.x, b->wi.x);
+  }
+  // No normal: the light's own Sample.
+  const auto a = sky->Sample(p, {0.3f, 0.6f}), b = sky->SampleHemisphere(p, Vec3(0), {0.3f, 0.6f});
+  EXPECT_EQ(a->pdf, b->pdf);
+  EXPECT_EQ(a->wi.y, b->wi.y);
+}
+
 TEST(Lights, EquirectMappingRoundTrips) {
   for (const Vec3& d : {Vec3(0, 0, -1), Vec3(1, 0, 0), Normalize(Vec3(0.3f, 0.5f, 0.8f))}) {
     const Vec3 back = EquirectToDirection(DirectionToEquirect(d));
