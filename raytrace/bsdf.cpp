@@ -41,8 +41,19 @@ Color Bsdf::EvalPdf(const Vec3& wo, const Vec3& wi, float* pdf) const {
 
 Color Bsdf::EvalPdf(const Outgoing& wo, const Vec3& wi, float* pdf) const {
   const Vec3& lo = wo.local;
-  const Vec3 li = frame_.ToLocal(wi);
   *pdf = 0;
+  if (const auto* diffuse = std::get_if<DiffuseLobe>(&lobe_)) {
+    // The general path below for a diffuse lobe, which needs only cos θi: the same numbers.
+    // Four light samples in five on the benchmark scene are on diffuse walls, and the change
+    // of frame, the visit and DiffuseLobe's Eval and Pdf calls took ~135 instructions each.
+    const float cos_i = Dot(wi, frame_.n);
+    // Outside wo's hemisphere both Eval and Pdf are zero, whichever side ng says.
+    if (lo.z == 0 || !(lo.z * cos_i > 0)) return {};
+    *pdf = CosineHemispherePdf(std::abs(cos_i));
+    const bool reflect = Dot(wi, ng_) * wo.dot_ng > 0;
+    return reflect ? diffuse->r * kInvPi : Color(0);
+  }
+  const Vec3 li = frame_.ToLocal(wi);
   if (lo.z == 0) return {};
   const bool reflect = Dot(wi, ng_) * wo.dot_ng > 0;
   if (reflect != SameHemisphere(lo, li)) {
