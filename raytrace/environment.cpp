@@ -119,6 +119,27 @@ class HeightEnvironment final : public Light {
   float Pdf(const Vec3&, const Vec3& wi, const LightHit&) const override {
     return distrib_.Pdf(0.5f * (wi.y + 1)) * (1 / (4 * kPi));
   }
+  // Light::SampleHemisphere and PdfHemisphere in one call, without the virtual calls of
+  // Sample, Pdf and Le (~70 instructions an environment sample): the same numbers.
+  std::optional<LightSample> SampleHemisphere(const Vec3& p, const Vec3& n, Vec2 u) const override {
+    auto ls = Sample(p, u);
+    if (!ls || (n.x == 0 && n.y == 0 && n.z == 0)) return ls;
+    const float c = Dot(ls->wi, n);
+    const Vec3 mirrored = ls->wi - (2 * c) * n;
+    if (c < 0) {
+      ls->wi = mirrored;
+      ls->L = radiance_(mirrored);
+    }
+    ls->pdf += Pdf(p, mirrored, {});
+    return ls;
+  }
+  float PdfHemisphere(const Vec3& p, const Vec3& n, const Vec3& wi,
+                      const LightHit& hit) const override {
+    if (n.x == 0 && n.y == 0 && n.z == 0) return Pdf(p, wi, hit);
+    const float c = Dot(wi, n);
+    if (!(c > 0)) return 0;
+    return Pdf(p, wi, hit) + Pdf(p, wi - (2 * c) * n, hit);
+  }
   Color Le(const Vec3& wi, const LightHit&) const override { return radiance_(wi); }
   bool IsInfinite() const override { return true; }
 

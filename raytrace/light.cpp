@@ -163,6 +163,10 @@ class MeshLight final : public Light {
   float Pdf(const Vec3& p, const Vec3& wi, const LightHit& hit) const override {
     return AreaToSolidAngle(1 / area_, Length(hit.p - p), -Dot(wi, hit.n));
   }
+  // Not folded (an area light): Sample without Light's checks around a virtual call.
+  std::optional<LightSample> SampleHemisphere(const Vec3& p, const Vec3&, Vec2 u) const override {
+    return Sample(p, u);
+  }
   Color Le(const Vec3& wi, const LightHit& hit) const override {
     return Dot(wi, hit.n) < 0 ? l_ : Color(0);
   }

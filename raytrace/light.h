@@ -57,8 +57,10 @@ class Light {
   // of it lies where the BSDF is zero. Unfolded, 51% of the environment's samples on the
   // benchmark scene fell below the hemisphere and were drawn, evaluated and thrown away. Other
   // lights are left as they are.
-  std::optional<LightSample> SampleHemisphere(const Vec3& p, const Vec3& n, Vec2 u) const;
-  float PdfHemisphere(const Vec3& p, const Vec3& n, const Vec3& wi, const LightHit& hit) const;
+  // Virtual so that a light can do it in one call: here, in terms of Sample, Pdf and Le.
+  virtual std::optional<LightSample> SampleHemisphere(const Vec3& p, const Vec3& n, Vec2 u) const;
+  virtual float PdfHemisphere(const Vec3& p, const Vec3& n, const Vec3& wi,
+                              const LightHit& hit) const;
 };
 
 // A one-sided rectangle (a softbox) at `corner` spanned by perpendicular edges `edge_u`,
