@@ -51,10 +51,6 @@ int Distribution1D::SampleDiscrete(float u, float* pmf) const {
   return bin;
 }
 
-float Distribution1D::Pdf(float x) const {
-  return pdf_[std::clamp(static_cast<int>(x * size()), 0, size() - 1)];
-}
-
 namespace {
 
 std::vector<float> Marginal(const std::vector<Distribution1D>& rows) {

@@ -38,7 +38,8 @@ class Distribution1D {
   }
   // Picks a bin with probability f_i / Σ f; *pmf is that probability.
   int SampleDiscrete(float u, float* pmf) const;
-  float Pdf(float x) const;
+  // Inline: MIS and the folded environment pdfs read it up to three times a path vertex.
+  float Pdf(float x) const { return pdf_[std::clamp(static_cast<int>(x * size()), 0, size() - 1)]; }
   float Integral() const { return integral_; }
   int size() const { return static_cast<int>(f_.size()); }
 

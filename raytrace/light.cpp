@@ -139,7 +139,7 @@ class MeshLight final : public Light {
       if (!n.empty() && Dot(fn, n[idx[3 * i]] + n[idx[3 * i + 1]] + n[idx[3 * i + 2]]) < 0) {
         fn = -fn;
       }
-      normals_.push_back(fn);
+      triangles_.push_back({{a, b, c}, fn});
     }
   }
   std::optional<LightSample> Sample(const Vec3& p, Vec2 u) const override {
@@ -148,7 +148,8 @@ class MeshLight final : public Light {
     int tri = 0;
     const float x = areas_.Sample(u.x, nullptr, &tri);
     const float u1 = std::clamp(x * areas_.size() - tri, 0.0f, 0x1.fffffep-1f);
-    const Vec3 &a = p_[idx_[3 * tri]], &b = p_[idx_[3 * tri + 1]], &c = p_[idx_[3 * tri + 2]];
+    const Triangle& t = triangles_[tri];
+    const Vec3 &a = t.p[0], &b = t.p[1], &c = t.p[2];
     // Uniform point on the triangle (Heitz 2019's square-root-free variant not needed here).
     const float su = std::sqrt(u.y);
     const Vec3 q = (1 - su) * a + su * (1 - u1) * b + su * u1 * c;
@@ -156,7 +157,7 @@ class MeshLight final : public Light {
     const float dist = Length(d);
     if (dist == 0) return std::nullopt;
     const Vec3 wi = d / dist;
-    const float pdf = AreaToSolidAngle(1 / area_, dist, -Dot(wi, normals_[tri]));
+    const float pdf = AreaToSolidAngle(1 / area_, dist, -Dot(wi, t.n));
     if (pdf == 0) return std::nullopt;
     return LightSample{l_, wi, dist, pdf, false};
   }
@@ -186,7 +187,13 @@ class MeshLight final : public Light {
   }
   std::vector<Vec3> p_;
   std::vector<uint32_t> idx_;
-  std::vector<Vec3> normals_;  // emitting side of each triangle
+  // Each triangle's vertices and the normal of its emitting side, in one record: a sample
+  // reads it, not the index list, three positions and a normal from four arrays.
+  struct Triangle {
+    Vec3 p[3];
+    Vec3 n;
+  };
+  std::vector<Triangle> triangles_;
   Color l_;
   Distribution1D areas_;
   float area_;
