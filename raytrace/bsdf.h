@@ -149,6 +149,12 @@ class Bsdf {
     }
     return wo.local.z < 0 ? -frame_.n : frame_.n;
   }
+  // False when Sample ignores its `uc` (a diffuse or conductor lobe, which has one way to
+  // scatter): the caller can skip drawing it.
+  bool UsesLobeChoice() const {
+    return !std::holds_alternative<DiffuseLobe>(lobe_) &&
+           !std::holds_alternative<ConductorLobe>(lobe_);
+  }
   // True when every lobe is a delta: light sampling cannot help.
   bool IsSpecular() const;
   // Hemispherical reflectance estimate for the albedo AOV (a colour in [0, 1]).

@@ -163,6 +163,8 @@ class Sampler {
   // Passes over the next two dimensions as Get2D would, without computing the point: the
   // draws after it are the same as if it had been taken.
   void Skip2D() { dimension_ += 2; }
+  // The same for one dimension (Get1D).
+  void Skip1D() { ++dimension_; }
 
   uint32_t dimension() const { return dimension_; }
   // The camera (filter, lens) and the first two bounces get stratified dimensions.

@@ -70,6 +70,28 @@ TEST(Sampler, NumbersDoNotDependOnWhatTheSamplerDrewBefore) {
   }
 }
 
+// Skipping a dimension (a lobe that ignores its lobe choice, a pinhole's lens) leaves the
+// draws after it as they are when it is drawn.
+TEST(Sampler, SkippedDimensionsLeaveTheLaterDrawsAsTheyAre) {
+  for (uint32_t i = 0; i < 16; ++i) {
+    Sampler drawn(5, 2), skipped(5, 2);
+    drawn.StartPixelSample(7, 3, i);
+    skipped.StartPixelSample(7, 3, i);
+    // Across the stratified dimensions into the hashed ones.
+    for (int k = 0; k < 8; ++k) {
+      drawn.Get1D();
+      drawn.Get2D();
+      const Vec2 a = drawn.Get2D();
+      skipped.Skip1D();
+      skipped.Skip2D();
+      const Vec2 b = skipped.Get2D();
+      EXPECT_EQ(a.x, b.x);
+      EXPECT_EQ(a.y, b.y);
+      EXPECT_EQ(drawn.dimension(), skipped.dimension());
+    }
+  }
+}
+
 // Every power-of-two prefix of an Owen-scrambled (0,2)-sequence puts exactly one point in
 // each elementary interval: here each of the n columns, n rows and √n×√n squares.
 TEST(Sampler, TwoDimensionalPointsAreStratified) {
