@@ -107,12 +107,7 @@ class HeightEnvironment final : public Light {
 
   std::optional<LightSample> Sample(const Vec3&, Vec2 u) const override {
     float pdf_t;
-    // t = (y + 1) / 2 in [0, 1); dω = 2 dt dφ.
-    const float t = distrib_.Sample(u.x, &pdf_t);
-    const float y = 2 * t - 1;
-    const float r = std::sqrt(std::max(0.0f, 1 - y * y));
-    const SinCos phi = SinCosTurns(u.y - 0.5f);
-    const Vec3 wi(r * phi.s, y, -r * phi.c);
+    const Vec3 wi = Direction(u, &pdf_t);
     if (pdf_t == 0) return std::nullopt;
     return LightSample{radiance_(wi), wi, 1e30f, pdf_t * (1 / (4 * kPi)), false};
   }
@@ -120,18 +115,18 @@ class HeightEnvironment final : public Light {
     return distrib_.Pdf(0.5f * (wi.y + 1)) * (1 / (4 * kPi));
   }
   // Light::SampleHemisphere and PdfHemisphere in one call, without the virtual calls of
-  // Sample, Pdf and Le (~70 instructions an environment sample): the same numbers.
+  // Sample, Pdf and Le (~70 instructions an environment sample), and with the radiance
+  // looked up once, for the direction kept: the same numbers.
   std::optional<LightSample> SampleHemisphere(const Vec3& p, const Vec3& n, Vec2 u) const override {
-    auto ls = Sample(p, u);
-    if (!ls || (n.x == 0 && n.y == 0 && n.z == 0)) return ls;
-    const float c = Dot(ls->wi, n);
-    const Vec3 mirrored = ls->wi - (2 * c) * n;
-    if (c < 0) {
-      ls->wi = mirrored;
-      ls->L = radiance_(mirrored);
-    }
-    ls->pdf += Pdf(p, mirrored, {});
-    return ls;
+    if (n.x == 0 && n.y == 0 && n.z == 0) return Sample(p, u);
+    float pdf_t;
+    const Vec3 wi = Direction(u, &pdf_t);
+    if (pdf_t == 0) return std::nullopt;
+    const float c = Dot(wi, n);
+    const Vec3 mirrored = wi - (2 * c) * n;
+    const Vec3 kept = c < 0 ? mirrored : wi;
+    return LightSample{radiance_(kept), kept, 1e30f, pdf_t * (1 / (4 * kPi)) + Pdf(p, mirrored, {}),
+                       false};
   }
   float PdfHemisphere(const Vec3& p, const Vec3& n, const Vec3& wi,
                       const LightHit& hit) const override {
@@ -144,6 +139,15 @@ class HeightEnvironment final : public Light {
   bool IsInfinite() const override { return true; }
 
  private:
+  // The direction of sample u; *pdf_t is the table's density in t = (y + 1) / 2 in [0, 1),
+  // and dω = 2 dt dφ.
+  Vec3 Direction(Vec2 u, float* pdf_t) const {
+    const float t = distrib_.Sample(u.x, pdf_t);
+    const float y = 2 * t - 1;
+    const float r = std::sqrt(std::max(0.0f, 1 - y * y));
+    const SinCos phi = SinCosTurns(u.y - 0.5f);
+    return {r * phi.s, y, -r * phi.c};
+  }
   // The maximum over each bin's ends and middle, so the pdf is positive wherever the radiance
   // is, with the same floor as the equirectangular table's.
   static std::vector<float> Table(const F& f, int n) {

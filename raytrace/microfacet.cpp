@@ -21,20 +21,6 @@ bool Refract(const Vec3& wi, Vec3 n, float eta, float* etap, Vec3* wt) {
   return true;
 }
 
-float FrDielectric(float cos_i, float eta) {
-  cos_i = std::clamp(cos_i, -1.0f, 1.0f);
-  if (cos_i < 0) {
-    eta = 1 / eta;
-    cos_i = -cos_i;
-  }
-  const float sin2_t = (1 - cos_i * cos_i) / (eta * eta);
-  if (sin2_t >= 1) return 1;
-  const float cos_t = std::sqrt(std::max(0.0f, 1 - sin2_t));
-  const float r_parl = (eta * cos_i - cos_t) / (eta * cos_i + cos_t);
-  const float r_perp = (cos_i - eta * cos_t) / (cos_i + eta * cos_t);
-  return (r_parl * r_parl + r_perp * r_perp) / 2;
-}
-
 namespace {
 
 float FrComplex(float cos_i, std::complex<float> eta) {

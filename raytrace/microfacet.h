@@ -1,6 +1,7 @@
 // The GGX (Trowbridge–Reitz) microfacet distribution with visible-normal sampling, and Fresnel.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 
 #include "raytrace/vec.h"
@@ -28,7 +29,21 @@ bool Refract(const Vec3& wi, Vec3 n, float eta, float* etap, Vec3* wt);
 
 // Unpolarised Fresnel reflectance of a dielectric interface; cos_theta_i < 0 means the
 // light arrives from inside. pbrt-v4 §9.3 Eq. (9.4)–(9.5).
-float FrDielectric(float cos_theta_i, float eta);
+// Inline: a clear coat evaluates it up to three times a light sample, through a call.
+inline float FrDielectric(float cos_i, float eta) {
+  cos_i = std::clamp(cos_i, -1.0f, 1.0f);
+  if (cos_i < 0) {
+    eta = 1 / eta;
+    cos_i = -cos_i;
+  }
+  const float sin2_t = (1 - cos_i * cos_i) / (eta * eta);
+  if (sin2_t >= 1) return 1;
+  const float cos_t = std::sqrt(std::max(0.0f, 1 - sin2_t));
+  const float r_parl = (eta * cos_i - cos_t) / (eta * cos_i + cos_t);
+  const float r_perp = (cos_i - eta * cos_t) / (cos_i + eta * cos_t);
+  return (r_parl * r_parl + r_perp * r_perp) / 2;
+}
+
 // Fresnel reflectance of a conductor with complex IOR eta + i k, per RGB channel.
 Color FrConductor(float cos_theta_i, const Color& eta, const Color& k);
 
