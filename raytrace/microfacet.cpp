@@ -48,13 +48,18 @@ float TrowbridgeReitz::D(const Vec3& wm) const {
   const float tan2 = sin2 / cos2;
   const float cos4 = cos2 * cos2;
   if (cos4 < 1e-16f) return 0;
-  float cos_phi = 1, sin_phi = 0;
-  if (sin2 > 0) {
-    const float sin_theta = std::sqrt(sin2);
-    cos_phi = std::clamp(wm.x / sin_theta, -1.0f, 1.0f);
-    sin_phi = std::clamp(wm.y / sin_theta, -1.0f, 1.0f);
+  // Isotropic (every material's): cos²φ + sin²φ = 1, without the azimuth's square root and
+  // divisions (the same value up to rounding).
+  float e = tan2 / (ax_ * ax_);
+  if (ax_ != ay_) {
+    float cos_phi = 1, sin_phi = 0;
+    if (sin2 > 0) {
+      const float sin_theta = std::sqrt(sin2);
+      cos_phi = std::clamp(wm.x / sin_theta, -1.0f, 1.0f);
+      sin_phi = std::clamp(wm.y / sin_theta, -1.0f, 1.0f);
+    }
+    e = tan2 * (cos_phi * cos_phi / (ax_ * ax_) + sin_phi * sin_phi / (ay_ * ay_));
   }
-  const float e = tan2 * (cos_phi * cos_phi / (ax_ * ax_) + sin_phi * sin_phi / (ay_ * ay_));
   return 1 / (kPi * ax_ * ay_ * cos4 * (1 + e) * (1 + e));
 }
 
@@ -63,13 +68,17 @@ float TrowbridgeReitz::Lambda(const Vec3& w) const {
   const float sin2 = std::max(0.0f, 1 - cos2);
   if (cos2 <= 0) return 1e30f;
   const float tan2 = sin2 / cos2;
-  float cos_phi = 1, sin_phi = 0;
-  if (sin2 > 0) {
-    const float sin_theta = std::sqrt(sin2);
-    cos_phi = std::clamp(w.x / sin_theta, -1.0f, 1.0f);
-    sin_phi = std::clamp(w.y / sin_theta, -1.0f, 1.0f);
+  // Isotropic: as in D.
+  float alpha2 = ax_ * ax_;
+  if (ax_ != ay_) {
+    float cos_phi = 1, sin_phi = 0;
+    if (sin2 > 0) {
+      const float sin_theta = std::sqrt(sin2);
+      cos_phi = std::clamp(w.x / sin_theta, -1.0f, 1.0f);
+      sin_phi = std::clamp(w.y / sin_theta, -1.0f, 1.0f);
+    }
+    alpha2 = cos_phi * cos_phi * ax_ * ax_ + sin_phi * sin_phi * ay_ * ay_;
   }
-  const float alpha2 = cos_phi * cos_phi * ax_ * ax_ + sin_phi * sin_phi * ay_ * ay_;
   return (std::sqrt(1 + alpha2 * tan2) - 1) / 2;
 }
 
