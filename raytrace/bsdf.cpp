@@ -111,13 +111,13 @@ bool Bsdf::IsSpecular() const {
       lobe_);
 }
 
-Color Bsdf::Albedo() const {
+Color Bsdf::Albedo(const Lobe& lobe) {
   return std::visit(Overloaded{[](const DiffuseLobe& l) { return l.r; },
                                [](const ConductorLobe& l) { return FrConductor(1, l.eta, l.k); },
                                [](const DielectricLobe&) { return Color(1); },
                                [](const ThinDielectricLobe&) { return Color(1); },
                                [](const CoatedLobe& l) { return l.base; }},
-                    lobe_);
+                    lobe);
 }
 
 }  // namespace ph::raytrace

@@ -158,7 +158,9 @@ class Bsdf {
   // True when every lobe is a delta: light sampling cannot help.
   bool IsSpecular() const;
   // Hemispherical reflectance estimate for the albedo AOV (a colour in [0, 1]).
-  Color Albedo() const;
+  Color Albedo() const { return Albedo(lobe_); }
+  // The same of a lobe, without placing it in a frame (the first hit's AOV).
+  static Color Albedo(const Lobe& lobe);
   const Frame& frame() const { return frame_; }
 
  private:

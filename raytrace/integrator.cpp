@@ -106,8 +106,7 @@ Color TracePath(const Scene& scene, Ray ray, Sampler& sampler, const PathOptions
     Lobe lobe = material.MakeLobe(ctx);
     Vec3 wo = -ray.d;
     if (first && segments == 1) {
-      Color albedo = material.HasSubsurface() ? material.SubsurfaceAlbedo(ctx)
-                                              : Bsdf(lobe, Frame::FromZ(hit->ns), hit->ng).Albedo();
+      Color albedo = material.HasSubsurface() ? material.SubsurfaceAlbedo(ctx) : Bsdf::Albedo(lobe);
       if (const auto* coat = std::get_if<CoatedLobe>(&lobe)) {
         // A layered surface's albedo is the sum of its layers' (as OpenImageDenoise asks of
         // its albedo AOV): the coat's Fresnel reflectance at the view angle and the base
