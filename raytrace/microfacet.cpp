@@ -34,6 +34,14 @@ float FrComplex(float cos_i, std::complex<float> eta) {
   return (std::norm(r_parl) + std::norm(r_perp)) / 2;
 }
 
+// (cos φ, sin φ) of unit direction w in the shading frame, whose sin²θ is sin2; (1, 0) at the
+// pole.
+Vec2 CosSinPhi(const Vec3& w, float sin2) {
+  if (!(sin2 > 0)) return {1, 0};
+  const float sin_theta = std::sqrt(sin2);
+  return {std::clamp(w.x / sin_theta, -1.0f, 1.0f), std::clamp(w.y / sin_theta, -1.0f, 1.0f)};
+}
+
 }  // namespace
 
 Color FrConductor(float cos_i, const Color& eta, const Color& k) {
@@ -52,13 +60,8 @@ float TrowbridgeReitz::D(const Vec3& wm) const {
   // divisions (the same value up to rounding).
   float e = tan2 / (ax_ * ax_);
   if (ax_ != ay_) {
-    float cos_phi = 1, sin_phi = 0;
-    if (sin2 > 0) {
-      const float sin_theta = std::sqrt(sin2);
-      cos_phi = std::clamp(wm.x / sin_theta, -1.0f, 1.0f);
-      sin_phi = std::clamp(wm.y / sin_theta, -1.0f, 1.0f);
-    }
-    e = tan2 * (cos_phi * cos_phi / (ax_ * ax_) + sin_phi * sin_phi / (ay_ * ay_));
+    const Vec2 phi = CosSinPhi(wm, sin2);
+    e = tan2 * (phi.x * phi.x / (ax_ * ax_) + phi.y * phi.y / (ay_ * ay_));
   }
   return 1 / (kPi * ax_ * ay_ * cos4 * (1 + e) * (1 + e));
 }
@@ -71,13 +74,8 @@ float TrowbridgeReitz::Lambda(const Vec3& w) const {
   // Isotropic: as in D.
   float alpha2 = ax_ * ax_;
   if (ax_ != ay_) {
-    float cos_phi = 1, sin_phi = 0;
-    if (sin2 > 0) {
-      const float sin_theta = std::sqrt(sin2);
-      cos_phi = std::clamp(w.x / sin_theta, -1.0f, 1.0f);
-      sin_phi = std::clamp(w.y / sin_theta, -1.0f, 1.0f);
-    }
-    alpha2 = cos_phi * cos_phi * ax_ * ax_ + sin_phi * sin_phi * ay_ * ay_;
+    const Vec2 phi = CosSinPhi(w, sin2);
+    alpha2 = phi.x * phi.x * ax_ * ax_ + phi.y * phi.y * ay_ * ay_;
   }
   return (std::sqrt(1 + alpha2 * tan2) - 1) / 2;
 }
