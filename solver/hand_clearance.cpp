@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <bit>
 #include <cmath>
+#include <utility>
 
 #include "core/check.h"
 
@@ -86,7 +87,67 @@ double BoxDistance2(double x, double z, double x0, double x1, double z0, double 
   return dx * dx + dz * dz;
 }
 
+// The least of |p − q(u)| − r(u) over u ∈ [0, 1], with q(u) = a + u (b − a) and r(u) = ra + u
+// (rb − ra), and where (*u_out): convex in u, its stationary point in closed form, clamped.
+double ConeDistance(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                    double ra, double rb, double* u_out) {
+  const Eigen::Vector3d d = b - a;
+  const double length2 = d.squaredNorm();
+  double u = 0;
+  if (length2 > 1e-18) {
+    const double u0 = (p - a).dot(d) / length2;
+    const double h = (p - (a + u0 * d)).norm();  // from the axis line
+    const double dr = rb - ra;
+    // f(u) = √(L² (u − u0)² + h²) − r(u): f' = 0 at u0 + h dr / (L √(L² − dr²)); where one end's
+    // sphere holds the other's (|dr| ≥ L), at the larger end.
+    u = dr * dr < length2 ? u0 + h * dr / std::sqrt(length2 * (length2 - dr * dr))
+                          : (dr > 0 ? 1.0 : 0.0);
+    u = std::clamp(u, 0.0, 1.0);
+  }
+  *u_out = u;
+  return (p - (a + u * d)).norm() - (ra + u * (rb - ra));
+}
+
 }  // namespace
+
+void PlaceCapsules(const std::vector<ClearanceCapsule>& capsules, const ArmData& data,
+                   std::vector<PlacedCapsule>* placed) {
+  placed->resize(capsules.size());
+  for (size_t i = 0; i < capsules.size(); ++i) {
+    const ClearanceCapsule& c = capsules[i];
+    PlacedCapsule& p = (*placed)[i];
+    p.head = data.p_KJ[c.joint] + data.R_KJ[c.joint] * c.head_J;
+    p.tail = data.p_KJ[c.joint] + data.R_KJ[c.joint] * c.tail_J;
+    p.head_radius_m = c.head_radius_m;
+    p.tail_radius_m = c.tail_radius_m;
+  }
+}
+
+OtherHand::OtherHand(const ArmModel& model, std::vector<double> time_s, std::vector<JointVector> q)
+    : model_(model),
+      capsules_(ClearanceCapsules(model)),
+      time_s_(std::move(time_s)),
+      q_(std::move(q)) {
+  PH_CHECK(!time_s_.empty() && time_s_.size() == q_.size());
+  PH_CHECK(std::is_sorted(time_s_.begin(), time_s_.end()));
+}
+
+void OtherHand::At(double t, std::vector<PlacedCapsule>* placed) const {
+  const auto it = std::upper_bound(time_s_.begin(), time_s_.end(), t);
+  JointVector q;
+  if (it == time_s_.begin()) {
+    q = q_.front();
+  } else if (it == time_s_.end()) {
+    q = q_.back();
+  } else {
+    const size_t i = static_cast<size_t>(it - time_s_.begin());
+    const double s = (t - time_s_[i - 1]) / (time_s_[i] - time_s_[i - 1]);
+    q = (1 - s) * q_[i - 1] + s * q_[i];
+  }
+  ArmData data;
+  ForwardKinematics(model_, q, &data);
+  PlaceCapsules(capsules_, data, placed);
+}
 
 std::vector<ClearanceCapsule> ClearanceCapsules(const ArmModel& model) {
   const ArmModelOptions& o = model.options();
@@ -254,11 +315,92 @@ double HandClearance::Deepest(const ArmData& data, const PlayedKeys& played, dou
   return deepest;
 }
 
+CapsuleOverlap HandClearance::Overlap(const ArmData& data, int index,
+                                      std::span<const PlacedCapsule> others,
+                                      double margin_m) const {
+  const ClearanceCapsule& c = capsules_[index];
+  const Eigen::Matrix3d& R = data.R_KJ[c.joint];
+  const Eigen::Vector3d head = data.p_KJ[c.joint] + R * c.head_J;
+  const Eigen::Vector3d tail = data.p_KJ[c.joint] + R * c.tail_J;
+  const Eigen::Vector3d centre = 0.5 * (head + tail);
+  const double reach = 0.5 * (tail - head).norm() + std::max(c.head_radius_m, c.tail_radius_m) +
+                       margin_m + options_.active_m;
+  CapsuleOverlap out;
+  out.depth_m = -INFINITY;
+  for (const PlacedCapsule& o : others) {
+    // Bounding spheres first: most pairs are far apart.
+    const double other_reach =
+        0.5 * (o.tail - o.head).norm() + std::max(o.head_radius_m, o.tail_radius_m);
+    if ((0.5 * (o.head + o.tail) - centre).squaredNorm() >
+        (reach + other_reach) * (reach + other_reach))
+      continue;
+    // The least of |p(s) − q(u)| − r(s) − r'(u) is a convex problem in (s, u) (a norm of an affine
+    // map less affine radii): golden section in s over the closed form in u.
+    double u = 0;
+    const auto gap = [&](double s_at, double* u_at) {
+      const Eigen::Vector3d p = head + s_at * (tail - head);
+      return ConeDistance(p, o.head, o.tail, o.head_radius_m, o.tail_radius_m, u_at) -
+             (c.head_radius_m + s_at * (c.tail_radius_m - c.head_radius_m));
+    };
+    constexpr double kGolden = 0.6180339887498949;
+    double lo = 0, hi = 1;
+    double s1 = hi - kGolden * (hi - lo), s2 = lo + kGolden * (hi - lo);
+    double g1 = gap(s1, &u), g2 = gap(s2, &u);
+    for (int it = 0; it < 24; ++it) {
+      if (g1 < g2) {
+        hi = s2;
+        s2 = s1;
+        g2 = g1;
+        s1 = hi - kGolden * (hi - lo);
+        g1 = gap(s1, &u);
+      } else {
+        lo = s1;
+        s1 = s2;
+        g1 = g2;
+        s2 = lo + kGolden * (hi - lo);
+        g2 = gap(s2, &u);
+      }
+    }
+    // The ends too: the minimum may sit on one (the bracket only approaches it).
+    double s = 0.5 * (lo + hi);
+    double least = gap(s, &u);
+    for (double end : {0.0, 1.0}) {
+      double u_end = 0;
+      const double g = gap(end, &u_end);
+      if (g < least) {
+        least = g;
+        s = end;
+      }
+    }
+    gap(s, &u);
+    const Eigen::Vector3d p = head + s * (tail - head);
+    const Eigen::Vector3d away = p - (o.head + u * (o.tail - o.head));
+    const double distance = away.norm();
+    const double depth = margin_m - least;
+    if (depth <= out.depth_m) continue;
+    out.depth_m = depth;
+    out.p_J = c.head_J + s * (c.tail_J - c.head_J);
+    // Axes that cross: up, out of the other hand's way over it.
+    out.n_K = distance > 1e-9 ? Eigen::Vector3d(away / distance) : Eigen::Vector3d::UnitY();
+  }
+  return out;
+}
+
+double HandClearance::DeepestOverlap(const ArmData& data, std::span<const PlacedCapsule> others,
+                                     double margin_m) const {
+  double deepest = -INFINITY;
+  for (int i = 0; i < static_cast<int>(capsules_.size()) && !others.empty(); ++i)
+    deepest = std::max(deepest, Overlap(data, i, others, margin_m).depth_m);
+  return deepest;
+}
+
 bool HandClearance::Clear(const KeyPoseTargets& targets, const PlayedKeys& played,
                           const JointVector& D, double target_tolerance_m, JointVector* q_io,
-                          int* iterations, const Allowance* allowance, std::uint32_t* stuck) const {
-  // Fixed capacity, no allocation: the point targets and wrist (18 rows) and one row a capsule.
-  constexpr int kRows = 3 * kNumPoints + 32;
+                          int* iterations, const Allowance* allowance, std::uint32_t* stuck,
+                          std::span<const PlacedCapsule> other_hand) const {
+  // Fixed capacity, no allocation: the point targets and wrist (18 rows) and two rows a capsule
+  // (the keys, the other hand).
+  constexpr int kRows = 3 * kNumPoints + 64;
   using Matrix = Eigen::Matrix<double, Eigen::Dynamic, kNumJoints, 0, kRows, kNumJoints>;
   using Vector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kRows, 1>;
   using Gram = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kRows, kRows>;
@@ -311,7 +453,7 @@ bool HandClearance::Clear(const KeyPoseTargets& targets, const PlayedKeys& playe
     for (int i = 0; i < static_cast<int>(capsules_.size()); ++i) {
       if (!Moves(capsules_[i].chain, D)) continue;
       CapsuleDepth depth = Depth(data, i, played, options_.margin_m);
-      if (allowance) depth.depth_m -= (*allowance)[i];
+      if (allowance) depth.depth_m -= allowance->keys[i];
       if (depth.depth_m < -options_.active_m) continue;
       done &= depth.depth_m <= options_.tolerance_m;
       violation = std::max(violation, depth.depth_m);
@@ -330,6 +472,24 @@ bool HandClearance::Clear(const KeyPoseTargets& targets, const PlayedKeys& playe
       }
       // Inside or on its bound: lift it out or hold it there (a row must not pull it down).
       e[rows++] = std::max(depth.depth_m, 0.0);
+    }
+    // The capsules near or inside the other hand: a row along the way out at the closest point.
+    for (int i = 0; i < static_cast<int>(capsules_.size()) && !other_hand.empty(); ++i) {
+      if (!Moves(capsules_[i].chain, D)) continue;
+      CapsuleOverlap overlap = Overlap(data, i, other_hand, options_.hands_margin_m);
+      if (allowance) overlap.depth_m -= allowance->hand[i];
+      if (overlap.depth_m < -options_.active_m) continue;
+      done &= overlap.depth_m <= options_.tolerance_m;
+      violation = std::max(violation, overlap.depth_m);
+      if (overlap.depth_m > options_.tolerance_m) inside |= std::uint32_t{1} << i;
+      const ClearanceCapsule& c = capsules_[i];
+      const Eigen::Vector3d p = data.p_KJ[c.joint] + data.R_KJ[c.joint] * overlap.p_J;
+      J.row(rows).setZero();
+      for (std::uint32_t bits = c.chain; bits != 0; bits &= bits - 1) {
+        const int j = std::countr_zero(bits);
+        J(rows, j) = overlap.n_K.dot(data.axis_K[j].cross(p - data.p_KJ[j]));
+      }
+      e[rows++] = std::max(overlap.depth_m, 0.0);
     }
     if (iterations) ++*iterations;
     if (done) {

@@ -6,6 +6,7 @@
 
 #include <array>
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include "solver/arm_model.h"
@@ -75,9 +76,55 @@ struct ClearanceOptions {
   // finger abducted across its neighbour needs the palm to move. Only at key frames: the
   // in-between frames keep the striking paths.
   bool whole_arm = true;
+  // The other hand (OtherHand, KeyPoseOptions::hand_clearance): every capsule keeps
+  // hands_margin_m from every capsule of the other hand at the same moment, where this hand can
+  // move out of its way with its pads held. BuildMotion solves the right hand, the left around
+  // it and the right again around that left: the score's own hand crossings (Für Elise's bridge,
+  // both hands on E5 and D#5 in turn) had the hands inside each other.
+  bool hands_apart = true;
+  double hands_margin_m = 0.002;
   int max_iterations = 30;
   int stall_iterations = 4;
   double max_step_rad = 0.15;
+};
+
+// A capsule placed in K at a moment: its axis from head to tail and the skin's radii there (m).
+struct PlacedCapsule {
+  Eigen::Vector3d head = Eigen::Vector3d::Zero();
+  Eigen::Vector3d tail = Eigen::Vector3d::Zero();
+  double head_radius_m = 0.0;
+  double tail_radius_m = 0.0;
+};
+
+// `capsules` placed by the pose in `data`.
+void PlaceCapsules(const std::vector<ClearanceCapsule>& capsules, const ArmData& data,
+                   std::vector<PlacedCapsule>* placed);
+
+// The other arm along its key poses, joint angles linear between them (as the key poses' solver
+// checks its own interpolation): its hand's capsules (ClearanceCapsules) at any moment.
+class OtherHand {
+ public:
+  // `time_s` strictly increasing, one pose of `q` each, not empty.
+  OtherHand(const ArmModel& model, std::vector<double> time_s, std::vector<JointVector> q);
+
+  // Its capsules at time t (s); before its first pose and after its last, those poses'.
+  void At(double t, std::vector<PlacedCapsule>* placed) const;
+
+ private:
+  const ArmModel& model_;
+  std::vector<ClearanceCapsule> capsules_;
+  std::vector<double> time_s_;
+  std::vector<JointVector> q_;
+};
+
+// How far capsule `index` overlaps the deepest of `others` at the pose of `data`, including
+// the margin (m; ≤ 0 when apart): the radii at the closest points of the two axes, plus the
+// margin, less their distance. p_J is this capsule's axis point there (its carrier frame) and
+// n_K the unit direction from the other axis point to it (K), the way out.
+struct CapsuleOverlap {
+  double depth_m = -1.0;
+  Eigen::Vector3d p_J = Eigen::Vector3d::Zero();
+  Eigen::Vector3d n_K = Eigen::Vector3d::UnitY();
 };
 
 // How deep capsule `index` of `capsules` is inside the keys not in `played` at the pose of
@@ -103,6 +150,11 @@ class HandClearance {
   // The deepest of all capsules (m, ≤ 0 when clear) and which one (or −1).
   double Deepest(const ArmData& data, const PlayedKeys& played, double margin_m,
                  int* index = nullptr) const;
+  CapsuleOverlap Overlap(const ArmData& data, int index, std::span<const PlacedCapsule> others,
+                         double margin_m) const;
+  // The largest overlap of all capsules with `others` (m, ≤ 0 when apart, −inf when none near).
+  double DeepestOverlap(const ArmData& data, std::span<const PlacedCapsule> others,
+                        double margin_m) const;
 
   // From q, the least change (the diagonal metric D, rad²-weighted like the IK's method) that
   // keeps every point target and active height bound of `targets` and lifts every capsule
@@ -115,11 +167,17 @@ class HandClearance {
   // tolerance_m; leaves q unchanged otherwise, and sets `stuck` (when given) to the capsules
   // still inside then. It gives up when the deepest violation has not shrunk by a tenth in
   // stall_iterations. With `allowance` (m, per capsule), capsule i need only come up to
-  // allowance[i] of depth (its depth where it cannot be cleared: no deeper than it was).
-  using Allowance = std::array<double, 32>;
+  // keys[i] of depth (its depth where it cannot be cleared: no deeper than it was). With
+  // `other_hand`, every capsule also comes out of those capsules by hands_margin_m (one row
+  // each, along the way out at its closest point), or to hand[i] of overlap.
+  struct Allowance {
+    std::array<double, 32> keys{};
+    std::array<double, 32> hand{};
+  };
   bool Clear(const KeyPoseTargets& targets, const PlayedKeys& played, const JointVector& D,
              double target_tolerance_m, JointVector* q, int* iterations = nullptr,
-             const Allowance* allowance = nullptr, std::uint32_t* stuck = nullptr) const;
+             const Allowance* allowance = nullptr, std::uint32_t* stuck = nullptr,
+             std::span<const PlacedCapsule> other_hand = {}) const;
 
   // The highest point over (x, z) a sphere of radius r must keep its centre at (m), or −inf:
   // each key within r horizontally, its rest top plus √(r² − h²); keys whose played bits meet

@@ -176,6 +176,15 @@ KeyPose PoseSolver::Solve(const KeyFrame& frame, const JointVector& q0, Drop dro
   }
   KeyPose pose;
   pose.time_s = frame.time_s;
+  // Not at a frame that strikes or approaches a key: its pose sets the pads' way down, and the
+  // other hand moved it off the interpolated line (the corpus Für Elise's E5, struck by the left
+  // thumb between the right hand's, bottomed 1.6 ms early).
+  others_.clear();
+  bool strikes = false;
+  for (const FingerTarget& t : frame.fingers)
+    strikes |= t.role == FingerRole::kKeying || t.role == FingerRole::kPreKeying;
+  if (other_hand && options_.hand_clearance && options_.clearance.hands_apart && !strikes)
+    other_hand->At(frame.time_s, &others_);
   PlayedKeys played{};
   MarkPlayed(
       frame, [&](FingerRole role) { return Dropped(drop, role); }, &played);
@@ -212,7 +221,7 @@ KeyPose PoseSolver::Solve(const KeyFrame& frame, const JointVector& q0, Drop dro
     free = unshaped;
     result = pin();
   }
-  if (options_.hand_clearance && (!in_between_ || movable_ != 0)) {
+  if (options_.hand_clearance && (!in_between_ || movable_ != 0 || !others_.empty())) {
     // The pads pinned above the keys only need to stay that high: the step may move them
     // sideways (a curled finger rolls about its pad to lift its tip and knuckles).
     KeyPoseTargets kept = targets;
@@ -222,6 +231,7 @@ KeyPose PoseSolver::Solve(const KeyFrame& frame, const JointVector& q0, Drop dro
       if (pinned.y_KF_min[f]) kept.y_KF_min[f] = pinned.y_KF_min[f];
     }
     ClearHand(kept, played, &result, &pose);
+    if (in_between_) StepApart(kept, played, &result, &pose);
   }
   pose.q = result.q;
   pose.status = result.status;
@@ -321,6 +331,21 @@ double PoseSolver::WorstEntry(const KeyFrame& fa, const KeyPose& a, const KeyFra
           guarded &= ~(1u << c);
     }
   }
+  // Likewise apart from the other hand: the capsules apart from it at both ends (at the times of
+  // a and b) stay apart in between.
+  const bool apart = other_hand && options_.hand_clearance && options_.clearance.hands_apart;
+  std::uint32_t guarded_apart = 0;
+  std::vector<PlacedCapsule> others;
+  if (apart) {
+    guarded_apart = (capsules >= 32 ? 0u : 1u << capsules) - 1u;
+    for (const KeyPose* p : {&a, &b}) {
+      other_hand->At(p->time_s, &others);
+      ForwardKinematics(model_, p->q, &data_);
+      for (int c = 0; c < capsules; ++c)
+        if ((guarded_apart >> c & 1) && clearance_.Overlap(data_, c, others, 0.0).depth_m > 0)
+          guarded_apart &= ~(1u << c);
+    }
+  }
   // The deepest capsule entry and where; the pads' entries come first (they press keys).
   double hand_worst = 0, s_hand = 0.5;
   // The pads at the previous check point (a's pose first), for side entries.
@@ -362,6 +387,18 @@ double PoseSolver::WorstEntry(const KeyFrame& fa, const KeyPose& a, const KeyFra
       if (depth > hand_worst) {
         hand_worst = depth;
         s_hand = s;
+      }
+    }
+    if (guarded_apart != 0) {
+      other_hand->At((1 - s) * fa.time_s + s * fb.time_s, &others);
+      for (int c = 0; c < capsules; ++c) {
+        if (!(guarded_apart >> c & 1)) continue;
+        const double depth =
+            clearance_.Overlap(data_, c, others, 0.0).depth_m - options_.clearance.interval_slack_m;
+        if (depth > hand_worst) {
+          hand_worst = depth;
+          s_hand = s;
+        }
       }
     }
     for (int f = 0; f < kNumFingers; ++f) {
@@ -477,8 +514,10 @@ void PoseSolver::Refine(const KeyFrame& fa, const KeyPose& a, const KeyFrame& fb
 std::vector<KeyPose> SolveKeyPoses(const ArmModel& model, const Keyboard& keyboard,
                                    std::vector<KeyFrame>* frames, const JointVector& q_start,
                                    const KeyPoseOptions& options,
-                                   std::vector<std::string>* warnings) {
+                                   std::vector<std::string>* warnings,
+                                   const OtherHand* other_hand) {
   key_poses_internal::PoseSolver solver(model, keyboard, options, warnings);
+  solver.other_hand = other_hand;
   std::vector<KeyPose> poses;
   std::vector<KeyFrame> out;
   poses.reserve(frames->size());

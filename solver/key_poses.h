@@ -145,6 +145,9 @@ struct KeyPose {
   // How far the deepest clearance capsule is inside a key the frame does not play, past the
   // margin (m; ≤ 0 when the whole hand is clear, KeyPoseOptions::hand_clearance).
   double clearance_depth_m = 0;
+  // How far the deepest is inside the other hand's capsules at that moment (m; 0 when apart or
+  // solved without the other hand).
+  double hand_overlap_m = 0;
 };
 
 // The highest key top under the point (x, z) of K, within `slack_m` sideways (key gaps are
@@ -164,9 +167,14 @@ double FloorBelow(const Keyboard& keyboard, double x, double z, double slack_m,
 // KeyPoseOptions into `frames` (poses and frames stay one to one). A frame out of reach is
 // retried with its released fingers free, then its held keys let go, then its pre-keying fingers
 // free too. An unreachable frame is a value: its pose is the IK's best, and a warning names it.
+// With `other_hand` (and hand_clearance, clearance.hands_apart), the hand keeps out of it: at key
+// frames the clearance steps keep its capsules out of the other hand's at that moment too, and
+// an in-between frame is inserted where the interpolation takes a capsule apart at both ends
+// into it, in which the whole arm moves out of its way with the pads held (StepApart).
 std::vector<KeyPose> SolveKeyPoses(const ArmModel& model, const Keyboard& keyboard,
                                    std::vector<KeyFrame>* frames, const JointVector& q_start,
                                    const KeyPoseOptions& options,
-                                   std::vector<std::string>* warnings = nullptr);
+                                   std::vector<std::string>* warnings = nullptr,
+                                   const OtherHand* other_hand = nullptr);
 
 }  // namespace ph::solver

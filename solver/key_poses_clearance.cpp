@@ -123,34 +123,16 @@ void PoseSolver::ClearHand(const KeyPoseTargets& targets, const PlayedKeys& play
       ForwardKinematics(model_, q_at, &data_);
       double deepest = 0;
       for (int i = 0; i < static_cast<int>(capsules.size()); ++i)
-        if (moved >> i & 1)
-          deepest = std::max(deepest, clearance_.Depth(data_, i, played, 0.0).depth_m);
+        if (moved >> i & 1) deepest = std::max(deepest, CapsuleDepth(i, played));
       return deepest;
     };
     // The step from `seed`: true and *q_out when it keeps the pads' bounds.
     const auto attempt_from = [&](const JointVector& seed, const KeyPoseTargets& bounds,
                                   JointVector* q_out) {
-      HandClearance::Allowance allowance{};
-      ForwardKinematics(model_, seed, &data_);
-      for (int attempt = 0; attempt < 3; ++attempt) {
-        std::uint32_t stuck = 0;
-        JointVector q = seed;
-        const bool ok = clearance_.Clear(bounds, played, D, options_.ik.tolerance_m, &q,
-                                         &pose->iterations, &allowance, &stuck);
-        if (ok) {
-          *q_out = q;
-          return true;
-        }
-        if (stuck == 0) return false;
-        for (int i = 0; i < static_cast<int>(capsules.size()); ++i) {
-          if (!(stuck >> i & 1)) continue;
-          allowance[i] =
-              std::max(allowance[i],
-                       clearance_.Depth(data_, i, played, options_.clearance.margin_m).depth_m +
-                           options_.clearance.tolerance_m);
-        }
-      }
-      return false;
+      JointVector q = seed;
+      if (!StepOut(bounds, played, D, &q, pose)) return false;
+      *q_out = q;
+      return true;
     };
     JointVector q = result->q;
     double best = INFINITY;
@@ -215,6 +197,25 @@ void PoseSolver::ClearHand(const KeyPoseTargets& targets, const PlayedKeys& play
   }
   ForwardKinematics(model_, result->q, &data_);
   pose->clearance_depth_m = std::max(0.0, clearance_.Deepest(data_, played, 0.0));
+  pose->hand_overlap_m = std::max(0.0, clearance_.DeepestOverlap(data_, others_, 0.0));
+}
+
+double PoseSolver::CapsuleDepth(int i, const PlayedKeys& played) const {
+  const double keys = clearance_.Depth(data_, i, played, 0.0).depth_m;
+  if (others_.empty()) return keys;
+  return std::max(keys, clearance_.Overlap(data_, i, others_, 0.0).depth_m);
+}
+
+void PoseSolver::StepApart(const KeyPoseTargets& targets, const PlayedKeys& played,
+                           IkResult* result, KeyPose* pose) {
+  if (others_.empty() || result->status != IkStatus::kConverged) return;
+  ForwardKinematics(model_, result->q, &data_);
+  const double before = clearance_.DeepestOverlap(data_, others_, 0.0);
+  if (before <= options_.clearance.tolerance_m) return;
+  JointVector q = result->q;
+  if (!StepOut(targets, played, metric_, &q, pose)) return;
+  ForwardKinematics(model_, q, &data_);
+  if (clearance_.DeepestOverlap(data_, others_, 0.0) < before - 1e-4) result->q = q;
 }
 
 bool PoseSolver::StepOut(const KeyPoseTargets& targets, const PlayedKeys& played,
@@ -226,16 +227,22 @@ bool PoseSolver::StepOut(const KeyPoseTargets& targets, const PlayedKeys& played
     std::uint32_t stuck = 0;
     JointVector q = *q_io;
     if (clearance_.Clear(targets, played, D, options_.ik.tolerance_m, &q, &pose->iterations,
-                         &allowance, &stuck)) {
+                         &allowance, &stuck, others_)) {
       *q_io = q;
       return true;
     }
     if (stuck == 0) return false;
+    const double tolerance = options_.clearance.tolerance_m;
     for (int i = 0; i < static_cast<int>(capsules.size()); ++i) {
       if (!(stuck >> i & 1)) continue;
-      allowance[i] = std::max(
-          allowance[i], clearance_.Depth(data_, i, played, options_.clearance.margin_m).depth_m +
-                            options_.clearance.tolerance_m);
+      allowance.keys[i] = std::max(
+          allowance.keys[i],
+          clearance_.Depth(data_, i, played, options_.clearance.margin_m).depth_m + tolerance);
+      if (!others_.empty())
+        allowance.hand[i] = std::max(
+            allowance.hand[i],
+            clearance_.Overlap(data_, i, others_, options_.clearance.hands_margin_m).depth_m +
+                tolerance);
     }
   }
   return false;
@@ -250,7 +257,7 @@ void PoseSolver::ClearPlayingFingers(const KeyPoseTargets& targets, const Played
     double d = 0;
     for (int i = 0; i < static_cast<int>(capsules.size()); ++i)
       if (part < 0 || static_cast<int>(capsules[i].part) == part)
-        d = std::max(d, clearance_.Depth(data_, i, played, 0.0).depth_m);
+        d = std::max(d, CapsuleDepth(i, played));
     return d;
   };
   for (int f = 0; f < kNumFingers && options_.clearance.playing_fingers; ++f) {

@@ -58,9 +58,17 @@ class PoseSolver {
   // (ClearanceOptions::playing_fingers, whole_arm).
   void ClearPlayingFingers(const KeyPoseTargets& targets, const PlayedKeys& played,
                            IkResult* result, KeyPose* pose);
-  // HandClearance::Clear from *q moving the joints of D, up to three times, each letting the
-  // capsules it could not clear stay as deep as they are at *q; true and *q updated when it
-  // reached every target.
+  // In an in-between frame, after the free fingers: the whole arm with every pad held, out of
+  // the other hand's capsules at that moment where it is inside them (ClearanceOptions::
+  // hands_apart), kept where that leaves the overlap smaller.
+  void StepApart(const KeyPoseTargets& targets, const PlayedKeys& played, IkResult* result,
+                 KeyPose* pose);
+  // The depth of capsule i at the pose in data_: in the keys not in `played`, or in the other
+  // hand at the frame being solved, whichever is deeper (m, margins 0).
+  double CapsuleDepth(int i, const PlayedKeys& played) const;
+  // HandClearance::Clear from *q moving the joints of D (and out of the other hand's capsules,
+  // when there are any), up to three times, each letting the capsules it could not clear stay as
+  // deep as they are at *q; true and *q updated when it reached every target.
   bool StepOut(const KeyPoseTargets& targets, const PlayedKeys& played, const JointVector& D,
                JointVector* q, KeyPose* pose);
   // Whether `drop` lets a finger of this role go.
@@ -75,6 +83,8 @@ class PoseSolver {
   // a pad enters a key it should not, down to max_insertions levels.
   void Refine(const KeyFrame& fa, const KeyPose& a, const KeyFrame& fb, const KeyPose& b, int depth,
               std::vector<KeyFrame>* frames, std::vector<KeyPose>* poses);
+  // The other hand, when this one keeps out of it (SolveKeyPoses).
+  const OtherHand* other_hand = nullptr;
   // The deepest entry (m) of a pad into a key its finger targets in neither frame, over the
   // interior check points of the linear interpolation from a to b, and where it is.
   double WorstEntry(const KeyFrame& fa, const KeyPose& a, const KeyFrame& fb, const KeyPose& b,
@@ -96,6 +106,8 @@ class PoseSolver {
   // The fingers ClearHand may move (bit f for finger f + 1): all at a key frame; in an
   // in-between frame only those free at both its ends, so that no finger's way to a key bends.
   unsigned movable_ = (1u << kNumFingers) - 1;
+  // The other hand's capsules at the frame being solved (empty without other_hand).
+  std::vector<PlacedCapsule> others_;
 
  public:
   // The free fingers ClearHand may try other shapes for at a key frame

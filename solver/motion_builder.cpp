@@ -47,11 +47,13 @@ BuiltMotion BuildMotion(const scores::Performance& performance, const ArmModel& 
                         const ArmModel& right, const Keyboard& keyboard,
                         const MotionOptions& options) {
   PH_CHECK(left.side() == Side::kLeft && right.side() == Side::kRight);
-  std::vector<std::string> warnings;
+  std::array<std::vector<std::string>, 2> side_warnings;  // the left's first, as before
   std::array<std::vector<KeyFrame>, 2> frames;
   std::array<std::vector<KeyPose>, 2> poses;
-  for (int s = 0; s < 2; ++s) {
+  const auto solve = [&](int s, const OtherHand* other) {
     const scores::Hand hand = s == 0 ? scores::Hand::kLeft : scores::Hand::kRight;
+    std::vector<std::string>& warnings = side_warnings[s];
+    warnings.clear();
     frames[s] = PlanKeyFrames(performance, hand, keyboard, options.key_frames, &warnings);
     const double first_s = frames[s].empty() ? 0.0 : frames[s].front().time_s;
     const ArmModel& model = s == 0 ? left : right;
@@ -62,11 +64,33 @@ BuiltMotion BuildMotion(const scores::Performance& performance, const ArmModel& 
     rest.time_s = first_s - kLeadInS;
     all.push_back(rest);
     all.insert(all.end(), frames[s].begin(), frames[s].end());
-    poses[s] = SolveKeyPoses(model, keyboard, &all, model.q_b(), options.key_poses, &warnings);
+    poses[s] =
+        SolveKeyPoses(model, keyboard, &all, model.q_b(), options.key_poses, &warnings, other);
     frames[s] = std::move(all);
+  };
+  const auto hand_of = [&](int s) {
+    std::vector<double> time_s;
+    std::vector<JointVector> q;
+    for (const KeyPose& p : poses[s]) {
+      time_s.push_back(p.time_s);
+      q.push_back(p.q);
+    }
+    return OtherHand(s == 0 ? left : right, std::move(time_s), std::move(q));
+  };
+  // Each hand alone; or, keeping the hands apart (ClearanceOptions::hands_apart), the right
+  // first, the left around it, and the right again around that left, so that both give way.
+  solve(1, nullptr);
+  if (options.key_poses.hand_clearance && options.key_poses.clearance.hands_apart) {
+    const OtherHand first_right = hand_of(1);
+    solve(0, &first_right);
+    const OtherHand settled_left = hand_of(0);
+    solve(1, &settled_left);
+  } else {
+    solve(0, nullptr);
   }
   Motion motion(Track(poses[0]), Track(poses[1]), options.interpolation);
-  motion.warnings = std::move(warnings);
+  motion.warnings = std::move(side_warnings[0]);
+  motion.warnings.insert(motion.warnings.end(), side_warnings[1].begin(), side_warnings[1].end());
   return {std::move(motion), std::move(frames), std::move(poses)};
 }
 

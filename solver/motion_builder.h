@@ -35,7 +35,11 @@ ArmModelOptions PlacedArmOptions(const ArmModelOptions& arm, Side side,
 
 // Plans and solves both hands of `performance` (every note needs a finger: AssignFingering
 // first). Each arm starts from its rest pose q_b, settled above the keys before the first key
-// frame; an arm without notes stays there. Warnings (unplayable notes, unreachable poses) go to
+// frame; an arm without notes stays there. With key_poses.hand_clearance and
+// clearance.hands_apart the hands keep out of each other: the right is solved alone, the left
+// around it (OtherHand), and the right again around that left, so that both give way (Für
+// Elise: frames with the hands' capsules more than 2 mm inside each other 111 → 79 of 1260 at
+// 30 fps, scene_frame_test). Warnings (unplayable notes, unreachable poses) go to
 // Motion::warnings; nothing throws for an unplayable score.
 BuiltMotion BuildMotion(const scores::Performance& performance, const ArmModel& left,
                         const ArmModel& right, const Keyboard& keyboard,

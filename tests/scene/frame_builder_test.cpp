@@ -239,6 +239,7 @@ struct ContactBound {
   double deepest_mm;
   int free_frames;
   double free_deepest_mm;
+  int hands_frames;  // frames with the hands' capsules more than 2 mm inside each other
 };
 
 // The note finger `finger` of `hand` plays around t (the window of BeingPlayed), nearest in
@@ -354,6 +355,10 @@ TEST_P(FrameBuilderTest, PadsTrackTheModelAndKeysOnlyMoveWhenPlayed) {
       right_clearance(piece->right(), keyboard);
   std::set<int> frames_with_free_capsule;
   double free_capsule_mm = 0;
+  // The hands inside each other: frames where a capsule of the left hand overlaps one of the
+  // right's by more than 2 mm (the capsules bound the skin from outside), and the deepest.
+  int hands_frames = 0;
+  double hands_mm = 0, hands_t = 0;
   for (double t = motion.start_s(); t <= motion.end_s(); t += 1 / kFps, ++frames) {
     builder.Build(t);
     const int grazed = builder.arm(solver::Side::kLeft).contact_vertices +
@@ -440,6 +445,19 @@ TEST_P(FrameBuilderTest, PadsTrackTheModelAndKeysOnlyMoveWhenPlayed) {
         }
       }
     }
+    {
+      std::array<solver::ArmData, 2> data;
+      solver::ForwardKinematics(piece->left(), builder.arm(solver::Side::kLeft).q, &data[0]);
+      solver::ForwardKinematics(piece->right(), builder.arm(solver::Side::kRight).q, &data[1]);
+      std::vector<solver::PlacedCapsule> right_capsules;
+      solver::PlaceCapsules(right_clearance.capsules(), data[1], &right_capsules);
+      const double mm = 1e3 * left_clearance.DeepestOverlap(data[0], right_capsules, 0.0);
+      hands_frames += mm > 2;
+      if (mm > hands_mm) {
+        hands_mm = mm;
+        hands_t = t;
+      }
+    }
     if (frame_bone >= 0) {
       breakdown.AddFrame(frame_mm);
       breakdown.AddInterval(IntervalKind(*piece, frame_side, t), frame_mm);
@@ -507,6 +525,10 @@ TEST_P(FrameBuilderTest, PadsTrackTheModelAndKeysOnlyMoveWhenPlayed) {
       "  the solver's capsules of fingers playing nothing: %zu frames deeper than 0.5 mm, "
       "deepest %.2f mm\n",
       frames_with_free_capsule.size(), free_capsule_mm);
+  std::printf(
+      "  the hands' capsules inside each other by more than 2 mm: %d frames, deepest %.1f "
+      "mm at %.3f s\n",
+      hands_frames, hands_mm, hands_t);
   std::sort(contacts.begin(), contacts.end(),
             [](const auto& a, const auto& b) { return std::get<1>(a) > std::get<1>(b); });
   for (size_t i = 0; i < std::min<size_t>(contacts.size(), 8); ++i) {
@@ -551,17 +573,27 @@ TEST_P(FrameBuilderTest, PadsTrackTheModelAndKeysOnlyMoveWhenPlayed) {
   // and is the pose's. An in-between frame that the shape would swing the arm in goes without it
   // (KeyPoseOptions::finger_shape_in_between_arm_rad: such swings struck notes of the corpus Für
   // Elise up to 96 ms early): Für Elise 185 → 200 (deepest 29.1 → 26.8 mm), K. 545 137 → 139.
+  // The left hand kept out of the right's (ClearanceOptions::hands_apart): Für Elise 200 → 205
+  // (free fingers 103 → 109), K. 545 139 → 142 (108 → 113), the chords unchanged; a hand that gives
+  // way to the other with its pads held lowers or turns a little into the keys beside them.
   // The bounds below are what is reached, to keep it from getting worse.
   const std::map<std::string, ContactBound> bounds = {
-      {"fur_elise", {200, 26.9, 103, 26.9}},
-      {"k545_opening", {139, 18.9, 108, 12.8}},
-      {"chord_progression", {483, 10.3, 35, 6.3}},
+      {"fur_elise", {205, 26.9, 109, 26.9, 79}},
+      {"k545_opening", {142, 18.9, 113, 12.8, 6}},
+      {"chord_progression", {483, 10.3, 35, 6.3, 0}},
   };
   const ContactBound& bound = bounds.at(GetParam());
   EXPECT_LE(static_cast<int>(frames_with_contact.size()), bound.frames);
   EXPECT_LE(deepest_mm, bound.deepest_mm);
   EXPECT_LE(static_cast<int>(frames_with_free_contact.size()), bound.free_frames);
   EXPECT_LE(free_deepest_mm, bound.free_deepest_mm);
+  // The hands apart: the left hand is solved around the right and the right again around it
+  // (solver/motion_builder.h). Frames with the capsules more than 2 mm inside each other, without
+  // → with: Für Elise 111 → 79 (deepest 48.8 → 53.1 mm), K. 545 17 → 6 (13.2 → 10.8 mm). What is
+  // left is the bridge of Für Elise (26.4–30.5 s), where the score has the two hands take E5 and
+  // D#5 in turn 0.23 s apart, each with its palm over the same keys: with the pads held the
+  // hands cannot pass each other (the frames that strike or approach a key keep their pose).
+  EXPECT_LE(hands_frames, bound.hands_frames);
 }
 
 INSTANTIATE_TEST_SUITE_P(Library, FrameBuilderTest,

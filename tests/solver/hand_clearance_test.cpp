@@ -3,6 +3,7 @@
 #include "solver/hand_clearance.h"
 
 #include <gtest/gtest.h>
+#include <Eigen/Geometry>
 
 #include <cmath>
 #include <cstdio>
@@ -155,7 +156,7 @@ TEST(HandClearance, ClearLiftsTheHandAndKeepsThePressingPad) {
   EXPECT_EQ(stuck, 0u);
   if (!cleared) {
     for (int i = 0; i < 22; ++i)
-      if (stuck >> i & 1) allowance[i] = std::max(0.0, before[i]) + 1e-4;
+      if (stuck >> i & 1) allowance.keys[i] = std::max(0.0, before[i]) + 1e-4;
     cleared = clearance.Clear(targets, played, D, 1e-5, &q, nullptr, &allowance);
   }
   ASSERT_TRUE(cleared);
@@ -214,7 +215,8 @@ TEST(HandClearance, TheWholeArmClearsAroundAPressingPad) {
   const int n = static_cast<int>(clearance.capsules().size());
   if (!clearance.Clear(targets, played, D, 1e-5, &q, nullptr, &allowance, &stuck)) {
     for (int i = 0; i < n; ++i)
-      if (stuck >> i & 1) allowance[i] = clearance.Depth(data, i, played, 0.001).depth_m + 1e-4;
+      if (stuck >> i & 1)
+        allowance.keys[i] = clearance.Depth(data, i, played, 0.001).depth_m + 1e-4;
     ASSERT_TRUE(clearance.Clear(targets, played, D, 1e-5, &q, nullptr, &allowance));
   }
   ForwardKinematics(model, q, &data);
@@ -231,6 +233,178 @@ TEST(HandClearance, TheWholeArmClearsAroundAPressingPad) {
   EXPECT_TRUE((q.array() >= model.lower().array() && q.array() <= model.upper().array()).all());
   std::printf("deepest capsule %.2f mm after the free fingers, %.2f mm after the whole arm\n",
               1e3 * deepest_before, 1e3 * clearance.Deepest(data, played, 0.001));
+}
+
+// The overlap of two capsules by brute force: the least of distance less radii over a fine grid
+// of their axes' points.
+double BruteOverlap(const PlacedCapsule& a, const PlacedCapsule& b, double margin_m) {
+  double least = INFINITY;
+  constexpr int kSteps = 400;
+  for (int i = 0; i <= kSteps; ++i) {
+    const double s = static_cast<double>(i) / kSteps;
+    const Eigen::Vector3d p = a.head + s * (a.tail - a.head);
+    const double ra = a.head_radius_m + s * (a.tail_radius_m - a.head_radius_m);
+    for (int k = 0; k <= kSteps; ++k) {
+      const double u = static_cast<double>(k) / kSteps;
+      const Eigen::Vector3d q = b.head + u * (b.tail - b.head);
+      const double rb = b.head_radius_m + u * (b.tail_radius_m - b.head_radius_m);
+      least = std::min(least, (p - q).norm() - ra - rb);
+    }
+  }
+  return margin_m - least;
+}
+
+// Overlap against brute force, for the hand's own capsules and capsules of the other hand put
+// across them, parallel, end to end and apart: within the tapers' effect (the closest axis
+// points are not quite where distance less radii is least), 0.3 mm.
+TEST(HandClearance, OverlapMatchesBruteForce) {
+  const Keyboard& keyboard = DefaultKeyboard();
+  const ArmModel model({}, Side::kRight);
+  const HandClearance clearance(model, keyboard);
+  ArmData data;
+  ForwardKinematics(model, model.q_b(), &data);
+  std::vector<PlacedCapsule> placed;
+  PlaceCapsules(clearance.capsules(), data, &placed);
+  ASSERT_EQ(placed.size(), clearance.capsules().size());
+  int overlapping = 0, apart = 0;
+  for (int i = 0; i < static_cast<int>(placed.size()); ++i) {
+    const PlacedCapsule& own = placed[i];
+    const Eigen::Vector3d mid = 0.5 * (own.head + own.tail);
+    const Eigen::Vector3d along = (own.tail - own.head).normalized();
+    const Eigen::Vector3d across = along.cross(Eigen::Vector3d::UnitY()).normalized();
+    for (int layout = 0; layout < 4; ++layout) {
+      PlacedCapsule other;
+      other.head_radius_m = 0.008;
+      other.tail_radius_m = 0.012;
+      switch (layout) {
+        case 0:  // across it, 5 mm above its axis
+          other.head = mid + 0.005 * Eigen::Vector3d::UnitY() - 0.03 * across;
+          other.tail = mid + 0.005 * Eigen::Vector3d::UnitY() + 0.03 * across;
+          break;
+        case 1:  // parallel beside it
+          other.head = own.head + 0.015 * across;
+          other.tail = own.tail + 0.015 * across;
+          break;
+        case 2:  // end to end past its tail
+          other.head = own.tail + 0.012 * along;
+          other.tail = own.tail + 0.05 * along;
+          break;
+        default:  // well apart
+          other.head = mid + 0.1 * Eigen::Vector3d::UnitY();
+          other.tail = other.head + 0.03 * across;
+          break;
+      }
+      const std::vector<PlacedCapsule> others = {other};
+      const CapsuleOverlap overlap = clearance.Overlap(data, i, others, 0.001);
+      const double brute = BruteOverlap(own, other, 0.001);
+      if (layout == 3) {
+        // Beyond the active band the pair is skipped: −inf, and truly apart.
+        EXPECT_LT(brute, 0.0) << "capsule " << i;
+        EXPECT_LT(overlap.depth_m, 0.0) << "capsule " << i;
+        ++apart;
+        continue;
+      }
+      EXPECT_NEAR(overlap.depth_m, brute, 3e-4) << "capsule " << i << " layout " << layout;
+      overlapping += brute > 0;
+      // The way out is a unit vector, and moving the capsule along it by d lessens the overlap
+      // by about d.
+      EXPECT_NEAR(overlap.n_K.norm(), 1.0, 1e-12);
+      PlacedCapsule moved = own;
+      moved.head += 0.001 * overlap.n_K;
+      moved.tail += 0.001 * overlap.n_K;
+      EXPECT_NEAR(BruteOverlap(moved, other, 0.001), brute - 0.001, 2e-4) << "capsule " << i;
+    }
+  }
+  EXPECT_GT(overlapping, 40);
+  EXPECT_EQ(apart, static_cast<int>(placed.size()));
+}
+
+// The other hand along its poses: linear in joint angles between them, held before the first
+// and after the last.
+TEST(HandClearance, OtherHandFollowsItsPoses) {
+  const ArmModel model({}, Side::kLeft);
+  JointVector q1 = model.q_b();
+  q1[kElbowFlexion] += 0.3;
+  q1[kWristFlexion] -= 0.2;
+  const OtherHand other(model, {1.0, 2.0}, {model.q_b(), q1});
+  const std::vector<ClearanceCapsule> capsules = ClearanceCapsules(model);
+  const auto expected = [&](const JointVector& q) {
+    ArmData data;
+    ForwardKinematics(model, q, &data);
+    std::vector<PlacedCapsule> placed;
+    PlaceCapsules(capsules, data, &placed);
+    return placed;
+  };
+  const auto same = [](const std::vector<PlacedCapsule>& a, const std::vector<PlacedCapsule>& b) {
+    if (a.size() != b.size()) return false;
+    for (size_t i = 0; i < a.size(); ++i)
+      if ((a[i].head - b[i].head).norm() > 1e-12 || (a[i].tail - b[i].tail).norm() > 1e-12 ||
+          a[i].head_radius_m != b[i].head_radius_m || a[i].tail_radius_m != b[i].tail_radius_m)
+        return false;
+    return true;
+  };
+  std::vector<PlacedCapsule> at;
+  other.At(0.0, &at);
+  EXPECT_TRUE(same(at, expected(model.q_b())));
+  other.At(1.25, &at);
+  EXPECT_TRUE(same(at, expected(0.75 * model.q_b() + 0.25 * q1)));
+  other.At(7.0, &at);
+  EXPECT_TRUE(same(at, expected(q1)));
+  EXPECT_FALSE(same(expected(model.q_b()), expected(q1)));
+}
+
+// With a finger of the other hand 12 mm into the index finger's side, the step moves the hand out
+// of it by the margin while the pressing pad stays on its target.
+TEST(HandClearance, ClearMovesTheHandOutOfTheOtherHand) {
+  const Keyboard& keyboard = DefaultKeyboard();
+  const ArmModel model({}, Side::kRight);
+  const HandClearance clearance(model, keyboard);
+  ArmData data;
+  JointVector q = model.q_b();
+  ASSERT_TRUE(clearance.Clear({}, PlayedKeys{}, model.sigma_squared(), 1e-5, &q));
+  ForwardKinematics(model, q, &data);
+  const Eigen::Vector3d pad = data.p_KP[2];
+  int pitch = -1;
+  for (const Key& key : keyboard.keys())
+    if (!key.black && key.ContainsTop(pad.x(), pad.z())) pitch = key.pitch;
+  ASSERT_GE(pitch, 0);
+  KeyPoseTargets targets;
+  targets.p_KF[2] = keyboard.PressedPoint(pitch, keyboard.StrikePoint(pitch, {.finger = 3}), 1.0);
+  // The keys played by every finger: only the other hand bounds this step.
+  PlayedKeys played;
+  played.fill(0x1f);
+  const IkResult reached = SolveKeyPose(model, targets, q, IkOptions{});
+  ASSERT_EQ(reached.status, IkStatus::kConverged);
+  q = reached.q;
+  ForwardKinematics(model, q, &data);
+  // The other hand's finger lying across the index finger's proximal phalanx (capsule 3),
+  // 12 mm into it.
+  std::vector<PlacedCapsule> placed;
+  PlaceCapsules(clearance.capsules(), data, &placed);
+  const PlacedCapsule& index = placed[3];
+  const Eigen::Vector3d mid = 0.5 * (index.head + index.tail);
+  // On the side away from the middle finger, level with the index's axis.
+  const Eigen::Vector3d middle = 0.5 * (placed[6].head + placed[6].tail);
+  Eigen::Vector3d across = mid - middle;
+  across.y() = 0;
+  across.normalize();
+  PlacedCapsule finger;
+  finger.head_radius_m = finger.tail_radius_m = 0.009;
+  const double r = 0.5 * (index.head_radius_m + index.tail_radius_m);
+  const Eigen::Vector3d centre = mid + (r + finger.head_radius_m - 0.012) * across;
+  finger.head = centre - 0.04 * Eigen::Vector3d::UnitZ();
+  finger.tail = centre + 0.04 * Eigen::Vector3d::UnitZ();
+  const std::vector<PlacedCapsule> others = {finger};
+  const double before = clearance.DeepestOverlap(data, others, 0.0);
+  ASSERT_GT(before, 0.008);
+  ASSERT_TRUE(clearance.Clear(targets, played, model.sigma_squared(), 1e-5, &q, nullptr, nullptr,
+                              nullptr, others));
+  ForwardKinematics(model, q, &data);
+  const double after = clearance.DeepestOverlap(data, others, 0.0);
+  EXPECT_LE(after, clearance.options().tolerance_m - clearance.options().hands_margin_m);
+  EXPECT_LT((data.p_KP[2] - *targets.p_KF[2]).norm(), 1e-5);
+  std::printf("overlap with the other hand's finger %.2f mm -> %.2f mm\n", 1e3 * before,
+              1e3 * after);
 }
 
 }  // namespace

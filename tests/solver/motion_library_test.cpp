@@ -195,9 +195,11 @@ INSTANTIATE_TEST_SUITE_P(
                       // test renders it). Its in-between frames once swung the arm about the held
                       // pads and back a millisecond later, and struck 10 notes 1.5–96 ms off
                       // (KeyPoseOptions::finger_shape_in_between_arm_rad). The sonata's C b with
-                      // it has a pose out of reach (F1 0.9897), and is not held here.
+                      // it has a pose out of reach (F1 0.9897), and is not held here. The left
+                      // hand kept out of the right's (ClearanceOptions::hands_apart) took Für
+                      // Elise C b from F1 0.9902 to 0.9899, every onset still within 0.6 ms.
                       CorpusCase{kFurElise, IkMethod::kPrior, false, 0.99, 0, 0, 1e-3, true},
-                      CorpusCase{kFurElise, IkMethod::kPrior, true, 0.99, 0, 0, 1e-3, true},
+                      CorpusCase{kFurElise, IkMethod::kPrior, true, 0.989, 0, 0, 1e-3, true},
                       CorpusCase{kSonfacile, IkMethod::kPrior, false, 0.99, 0, 0, 1e-3, true}),
     CorpusName);
 
