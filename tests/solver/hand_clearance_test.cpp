@@ -44,6 +44,19 @@ double BruteDepth(const HandClearance& clearance, const Keyboard& keyboard, cons
   return deepest;
 }
 
+// The white key under `pad` (−1 when none is), and the middle finger's target pressing it by
+// `fraction` of its dip.
+int PressWhiteKeyUnder(const Keyboard& keyboard, const Eigen::Vector3d& pad, double fraction,
+                       KeyPoseTargets* targets) {
+  int pitch = -1;
+  for (const Key& key : keyboard.keys())
+    if (!key.black && key.ContainsTop(pad.x(), pad.z())) pitch = key.pitch;
+  if (pitch >= 0)
+    targets->p_KF[2] =
+        keyboard.PressedPoint(pitch, keyboard.StrikePoint(pitch, {.finger = 3}), fraction);
+  return pitch;
+}
+
 TEST(HandClearance, CapsulesCoverEveryDigitThePalmAndTheWrist) {
   const ArmModel model({}, Side::kRight);
   const std::vector<ClearanceCapsule> capsules = ClearanceCapsules(model);
@@ -124,13 +137,9 @@ TEST(HandClearance, ClearLiftsTheHandAndKeepsThePressingPad) {
   // From there the middle finger presses the white key under its rest pad 60 % down; the rest
   // of the hand stays out of every key.
   ForwardKinematics(model, q0, &data);
-  const Eigen::Vector3d pad = data.p_KP[2];
-  int pitch = -1;
-  for (const Key& key : keyboard.keys())
-    if (!key.black && key.ContainsTop(pad.x(), pad.z())) pitch = key.pitch;
-  ASSERT_GE(pitch, 0);
   KeyPoseTargets targets;
-  targets.p_KF[2] = keyboard.PressedPoint(pitch, keyboard.StrikePoint(pitch, {.finger = 3}), 0.6);
+  const int pitch = PressWhiteKeyUnder(keyboard, data.p_KP[2], 0.6, &targets);
+  ASSERT_GE(pitch, 0);
   PlayedKeys played{};
   played[pitch - kLowestPitch] = 1u << 2;  // the middle finger's
   // As the key-pose solver does: the IK reaches the target first, the step then keeps it.
@@ -193,13 +202,9 @@ TEST(HandClearance, TheWholeArmClearsAroundAPressingPad) {
   JointVector q = model.q_b();
   ASSERT_TRUE(clearance.Clear({}, PlayedKeys{}, model.sigma_squared(), 1e-5, &q));
   ForwardKinematics(model, model.q_b(), &data);
-  const Eigen::Vector3d pad = data.p_KP[2];
-  int pitch = -1;
-  for (const Key& key : keyboard.keys())
-    if (!key.black && key.ContainsTop(pad.x(), pad.z())) pitch = key.pitch;
-  ASSERT_GE(pitch, 0);
   KeyPoseTargets targets;
-  targets.p_KF[2] = keyboard.PressedPoint(pitch, keyboard.StrikePoint(pitch, {.finger = 3}), 1.0);
+  const int pitch = PressWhiteKeyUnder(keyboard, data.p_KP[2], 1.0, &targets);
+  ASSERT_GE(pitch, 0);
   PlayedKeys played{};
   played[pitch - kLowestPitch] = 1u << 2;
   const IkResult reached = SolveKeyPose(model, targets, q, IkOptions{});
@@ -363,13 +368,9 @@ TEST(HandClearance, ClearMovesTheHandOutOfTheOtherHand) {
   JointVector q = model.q_b();
   ASSERT_TRUE(clearance.Clear({}, PlayedKeys{}, model.sigma_squared(), 1e-5, &q));
   ForwardKinematics(model, q, &data);
-  const Eigen::Vector3d pad = data.p_KP[2];
-  int pitch = -1;
-  for (const Key& key : keyboard.keys())
-    if (!key.black && key.ContainsTop(pad.x(), pad.z())) pitch = key.pitch;
-  ASSERT_GE(pitch, 0);
   KeyPoseTargets targets;
-  targets.p_KF[2] = keyboard.PressedPoint(pitch, keyboard.StrikePoint(pitch, {.finger = 3}), 1.0);
+  const int pitch = PressWhiteKeyUnder(keyboard, data.p_KP[2], 1.0, &targets);
+  ASSERT_GE(pitch, 0);
   // The keys played by every finger: only the other hand bounds this step.
   PlayedKeys played;
   played.fill(0x1f);
