@@ -183,8 +183,7 @@ KeyPose PoseSolver::Solve(const KeyFrame& frame, const JointVector& q0, Drop dro
   bool strikes = false;
   for (const FingerTarget& t : frame.fingers)
     strikes |= t.role == FingerRole::kKeying || t.role == FingerRole::kPreKeying;
-  if (other_hand && options_.hand_clearance && options_.clearance.hands_apart && !strikes)
-    other_hand->At(frame.time_s, &others_);
+  if (Apart() && !strikes) other_hand->At(frame.time_s, &others_);
   PlayedKeys played{};
   MarkPlayed(
       frame, [&](FingerRole role) { return Dropped(drop, role); }, &played);
@@ -333,10 +332,9 @@ double PoseSolver::WorstEntry(const KeyFrame& fa, const KeyPose& a, const KeyFra
   }
   // Likewise apart from the other hand: the capsules apart from it at both ends (at the times of
   // a and b) stay apart in between.
-  const bool apart = other_hand && options_.hand_clearance && options_.clearance.hands_apart;
   std::uint32_t guarded_apart = 0;
   std::vector<PlacedCapsule> others;
-  if (apart) {
+  if (Apart()) {
     guarded_apart = (capsules >= 32 ? 0u : 1u << capsules) - 1u;
     for (const KeyPose* p : {&a, &b}) {
       other_hand->At(p->time_s, &others);

@@ -85,6 +85,9 @@ class PoseSolver {
               std::vector<KeyFrame>* frames, std::vector<KeyPose>* poses);
   // The other hand, when this one keeps out of it (SolveKeyPoses).
   const OtherHand* other_hand = nullptr;
+  bool Apart() const {
+    return other_hand && options_.hand_clearance && options_.clearance.hands_apart;
+  }
   // The deepest entry (m) of a pad into a key its finger targets in neither frame, over the
   // interior check points of the linear interpolation from a to b, and where it is.
   double WorstEntry(const KeyFrame& fa, const KeyPose& a, const KeyFrame& fb, const KeyPose& b,

@@ -48,25 +48,26 @@ BuiltMotion BuildMotion(const scores::Performance& performance, const ArmModel& 
                         const MotionOptions& options) {
   PH_CHECK(left.side() == Side::kLeft && right.side() == Side::kRight);
   std::array<std::vector<std::string>, 2> side_warnings;  // the left's first, as before
-  std::array<std::vector<KeyFrame>, 2> frames;
+  std::array<std::vector<KeyFrame>, 2> planned, frames;
   std::array<std::vector<KeyPose>, 2> poses;
-  const auto solve = [&](int s, const OtherHand* other) {
+  for (int s = 0; s < 2; ++s) {
     const scores::Hand hand = s == 0 ? scores::Hand::kLeft : scores::Hand::kRight;
-    std::vector<std::string>& warnings = side_warnings[s];
-    warnings.clear();
-    frames[s] = PlanKeyFrames(performance, hand, keyboard, options.key_frames, &warnings);
-    const double first_s = frames[s].empty() ? 0.0 : frames[s].front().time_s;
-    const ArmModel& model = s == 0 ? left : right;
-    // The rest pose with every pad lifted clear of the keys: a frame with no targets.
-    std::vector<KeyFrame> all;
-    all.reserve(frames[s].size() + 1);
+    planned[s] = PlanKeyFrames(performance, hand, keyboard, options.key_frames, &side_warnings[s]);
+    // The rest pose with every pad lifted clear of the keys first: a frame with no targets.
     KeyFrame rest;
-    rest.time_s = first_s - kLeadInS;
-    all.push_back(rest);
-    all.insert(all.end(), frames[s].begin(), frames[s].end());
-    poses[s] =
-        SolveKeyPoses(model, keyboard, &all, model.q_b(), options.key_poses, &warnings, other);
-    frames[s] = std::move(all);
+    rest.time_s = (planned[s].empty() ? 0.0 : planned[s].front().time_s) - kLeadInS;
+    planned[s].insert(planned[s].begin(), rest);
+  }
+  // SolveKeyPoses inserts the in-between frames into its copy; a second solve of a hand starts
+  // again from the planned ones, and its warnings replace the first's.
+  const std::array<size_t, 2> planning_warnings = {side_warnings[0].size(),
+                                                   side_warnings[1].size()};
+  const auto solve = [&](int s, const OtherHand* other) {
+    const ArmModel& model = s == 0 ? left : right;
+    side_warnings[s].resize(planning_warnings[s]);
+    frames[s] = planned[s];
+    poses[s] = SolveKeyPoses(model, keyboard, &frames[s], model.q_b(), options.key_poses,
+                             &side_warnings[s], other);
   };
   const auto hand_of = [&](int s) {
     std::vector<double> time_s;
