@@ -370,9 +370,9 @@ CapsuleOverlap HandClearance::Overlap(const ArmData& data, int index,
       if (g < least) {
         least = g;
         s = end;
+        u = u_end;
       }
     }
-    gap(s, &u);
     const Eigen::Vector3d p = head + s * (tail - head);
     const Eigen::Vector3d away = p - (o.head + u * (o.tail - o.head));
     const double distance = away.norm();
@@ -449,29 +449,35 @@ bool HandClearance::Clear(const KeyPoseTargets& targets, const PlayedKeys& playe
       e.segment<3>(rows) = d;
       rows += 3;
     }
+    // A capsule's row at its point p (K), `depth_m` past its bound: each joint's share of the
+    // point's velocity v along the way out, along(v).
+    const auto add_row = [&](int i, double depth_m, const Eigen::Vector3d& p, const auto& along) {
+      done &= depth_m <= options_.tolerance_m;
+      violation = std::max(violation, depth_m);
+      if (depth_m > options_.tolerance_m) inside |= std::uint32_t{1} << i;
+      J.row(rows).setZero();
+      for (std::uint32_t bits = capsules_[i].chain; bits != 0; bits &= bits - 1) {
+        const int j = std::countr_zero(bits);
+        J(rows, j) = along(Eigen::Vector3d(data.axis_K[j].cross(p - data.p_KJ[j])));
+      }
+      // Inside or on its bound: move it out or hold it there (a row must not pull it in).
+      e[rows++] = std::max(depth_m, 0.0);
+    };
     // The capsules near or inside a key: a height row at the deepest point of each.
     for (int i = 0; i < static_cast<int>(capsules_.size()); ++i) {
       if (!Moves(capsules_[i].chain, D)) continue;
       CapsuleDepth depth = Depth(data, i, played, options_.margin_m);
       if (allowance) depth.depth_m -= allowance->keys[i];
       if (depth.depth_m < -options_.active_m) continue;
-      done &= depth.depth_m <= options_.tolerance_m;
-      violation = std::max(violation, depth.depth_m);
-      if (depth.depth_m > options_.tolerance_m) inside |= std::uint32_t{1} << i;
       const ClearanceCapsule& c = capsules_[i];
       const Eigen::Vector3d p = data.p_KJ[c.joint] + data.R_KJ[c.joint] * depth.p_J;
       // The floor's slope under the point (central differences; one-sided at the edge of the
       // floor, where the other side is −inf): lifting a finger by extending it also moves it
       // back over the black keys, and only the slope says so.
       const Eigen::Vector2d slope = FloorSlope(p.x(), p.z(), depth.radius_m, played, c.part);
-      J.row(rows).setZero();
-      for (std::uint32_t bits = c.chain; bits != 0; bits &= bits - 1) {
-        const int j = std::countr_zero(bits);
-        const Eigen::Vector3d v = data.axis_K[j].cross(p - data.p_KJ[j]);
-        J(rows, j) = v.y() - slope.x() * v.x() - slope.y() * v.z();
-      }
-      // Inside or on its bound: lift it out or hold it there (a row must not pull it down).
-      e[rows++] = std::max(depth.depth_m, 0.0);
+      add_row(i, depth.depth_m, p, [&](const Eigen::Vector3d& v) {
+        return v.y() - slope.x() * v.x() - slope.y() * v.z();
+      });
     }
     // The capsules near or inside the other hand: a row along the way out at the closest point.
     for (int i = 0; i < static_cast<int>(capsules_.size()) && !other_hand.empty(); ++i) {
@@ -479,17 +485,9 @@ bool HandClearance::Clear(const KeyPoseTargets& targets, const PlayedKeys& playe
       CapsuleOverlap overlap = Overlap(data, i, other_hand, options_.hands_margin_m);
       if (allowance) overlap.depth_m -= allowance->hand[i];
       if (overlap.depth_m < -options_.active_m) continue;
-      done &= overlap.depth_m <= options_.tolerance_m;
-      violation = std::max(violation, overlap.depth_m);
-      if (overlap.depth_m > options_.tolerance_m) inside |= std::uint32_t{1} << i;
       const ClearanceCapsule& c = capsules_[i];
       const Eigen::Vector3d p = data.p_KJ[c.joint] + data.R_KJ[c.joint] * overlap.p_J;
-      J.row(rows).setZero();
-      for (std::uint32_t bits = c.chain; bits != 0; bits &= bits - 1) {
-        const int j = std::countr_zero(bits);
-        J(rows, j) = overlap.n_K.dot(data.axis_K[j].cross(p - data.p_KJ[j]));
-      }
-      e[rows++] = std::max(overlap.depth_m, 0.0);
+      add_row(i, overlap.depth_m, p, [&](const Eigen::Vector3d& v) { return overlap.n_K.dot(v); });
     }
     if (iterations) ++*iterations;
     if (done) {

@@ -70,13 +70,8 @@ BuiltMotion BuildMotion(const scores::Performance& performance, const ArmModel& 
                              &side_warnings[s], other);
   };
   const auto hand_of = [&](int s) {
-    std::vector<double> time_s;
-    std::vector<JointVector> q;
-    for (const KeyPose& p : poses[s]) {
-      time_s.push_back(p.time_s);
-      q.push_back(p.q);
-    }
-    return OtherHand(s == 0 ? left : right, std::move(time_s), std::move(q));
+    ArmTrack track = Track(poses[s]);
+    return OtherHand(s == 0 ? left : right, std::move(track.time_s), std::move(track.q));
   };
   // Each hand alone; or, keeping the hands apart (ClearanceOptions::hands_apart), the right
   // first, the left around it, and the right again around that left, so that both give way.
