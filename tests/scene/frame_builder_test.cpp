@@ -576,11 +576,17 @@ TEST_P(FrameBuilderTest, PadsTrackTheModelAndKeysOnlyMoveWhenPlayed) {
   // The left hand kept out of the right's (ClearanceOptions::hands_apart): Für Elise 200 → 205
   // (free fingers 103 → 109), K. 545 139 → 142 (108 → 113), the chords unchanged; a hand that gives
   // way to the other with its pads held lowers or turns a little into the keys beside them.
+  // The scale and the thumb-under study, measured when they joined this test (every bundled
+  // score is here): 52 of 347 and 60 of 379 frames, nearly all of them fingers playing nothing
+  // (49 and 51), 11.3 and 11.1 mm deep, in single frames between two poses (the distal bones of
+  // the ring, middle and index fingers going down to or up from their keys).
   // The bounds below are what is reached, to keep it from getting worse.
   const std::map<std::string, ContactBound> bounds = {
-      {"fur_elise", {205, 26.9, 109, 26.9, 79}},
-      {"k545_opening", {142, 18.9, 113, 12.8, 6}},
-      {"chord_progression", {483, 10.3, 35, 6.3, 0}},
+      {"fur_elise", {205, 26.9, 109, 26.9, 79}},       // of 1260 frames
+      {"k545_opening", {142, 18.9, 113, 12.8, 6}},     // of 660
+      {"chord_progression", {483, 10.3, 35, 6.3, 0}},  // of 499
+      {"c_major_scale", {52, 11.3, 49, 11.3, 0}},      // of 347
+      {"thumb_under", {60, 11.2, 51, 11.2, 0}},        // of 379
   };
   const ContactBound& bound = bounds.at(GetParam());
   EXPECT_LE(static_cast<int>(frames_with_contact.size()), bound.frames);
@@ -597,7 +603,8 @@ TEST_P(FrameBuilderTest, PadsTrackTheModelAndKeysOnlyMoveWhenPlayed) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Library, FrameBuilderTest,
-                         ::testing::Values("fur_elise", "k545_opening", "chord_progression"));
+                         ::testing::Values("fur_elise", "k545_opening", "chord_progression",
+                                           "c_major_scale", "thumb_under"));
 
 }  // namespace
 }  // namespace ph::scene
