@@ -229,7 +229,16 @@ KeyPose PoseSolver::Solve(const KeyFrame& frame, const JointVector& q0, Drop dro
       if (pinned.p_KF[f]) kept.y_KF_min[f] = pinned.p_KF[f]->y();
       if (pinned.y_KF_min[f]) kept.y_KF_min[f] = pinned.y_KF_min[f];
     }
+    const JointVector unmoved = result.q;
     ClearHand(kept, played, &result, &pose);
+    // A finger on its way to or from a key moves out of the keys only as far as the time to
+    // that end allows: no jump beside the pose it leaves or reaches.
+    for (int f = 0; f < kNumFingers; ++f) {
+      if (!(ramped_ >> f & 1)) continue;
+      const int j = FingerFirstJoint(f + 1);
+      result.q.segment<4>(j) =
+          unmoved.segment<4>(j) + ramp_weight_ * (result.q.segment<4>(j) - unmoved.segment<4>(j));
+    }
     if (in_between_) StepApart(kept, played, &result, &pose);
   }
   pose.q = result.q;
@@ -477,10 +486,19 @@ void PoseSolver::Refine(const KeyFrame& fa, const KeyPose& a, const KeyFrame& fb
                          options_.front_margin_m, options_.strike_s);
   in_between_ = true;
   movable_ = 0;
-  if (options_.hand_clearance)
-    for (int f = 0; f < kNumFingers; ++f)
-      if (fa.fingers[f].role == FingerRole::kFree && fb.fingers[f].role == FingerRole::kFree)
+  ramped_ = 0;
+  if (options_.hand_clearance) {
+    for (int f = 0; f < kNumFingers; ++f) {
+      if (fa.fingers[f].role == FingerRole::kFree && fb.fingers[f].role == FingerRole::kFree) {
         movable_ |= 1u << f;
+      } else if (options_.free_finger_ramp_s > 0 && mid.fingers[f].role == FingerRole::kFree) {
+        movable_ |= 1u << f;
+        ramped_ |= 1u << f;
+      }
+    }
+    const double near_end_s = std::min(mid.time_s - fa.time_s, fb.time_s - mid.time_s);
+    ramp_weight_ = ramped_ ? std::clamp(near_end_s / options_.free_finger_ramp_s, 0.0, 1.0) : 1.0;
+  }
   const JointVector q_mid = (1 - s) * a.q + s * b.q;
   KeyPose pose = Solve(mid, q_mid);
   // The shape's floors may swing the arm about the held pads into another configuration, and
@@ -499,6 +517,7 @@ void PoseSolver::Refine(const KeyFrame& fa, const KeyPose& a, const KeyFrame& fb
   }
   in_between_ = false;
   movable_ = (1u << kNumFingers) - 1;
+  ramped_ = 0;
   FreeDropped(&mid);
   Refine(fa, a, mid, pose, depth + 1, frames, poses);
   Accept(pose);

@@ -125,6 +125,17 @@ struct KeyPoseOptions {
   // off (2°: 1 false press; 4°: 1; 8°: none). Measured on scene_frame_test, frames with skin in
   // an unplayed key: Für Elise 185 → 200, K. 545 137 → 139, the chords 483 → 483.
   double finger_shape_in_between_arm_rad = 0.14;
+  // In an in-between frame, the fingers free there move out of the keys they do not play (their
+  // own joints, the pad kept above the keys), not only those free at both ends of the interval:
+  // a finger on its way from the key it released to the next it strikes hung its distal bones
+  // into the keys beside them (the scale's single frames between two poses). Its change from
+  // the interpolated pose is scaled by the time to the nearer end over this (at most 1), so it
+  // does not jump beside the pose it leaves or reaches: unscaled, a released index finger went
+  // 55 mm in 0.5 ms and through D#5 (the corpus sonatina, method C, group a). 0: only fingers
+  // free at both ends. Frames with skin in an unplayed key (scene_frame_test), 0 → 0.05 s:
+  // Für Elise 205 → 119, K. 545 142 → 99, the chords 483 → 481, the scale 52 → 7, the
+  // thumb-under study 60 → 26 (0.02 s: 117, 98, 481, 4, 26; 0.1 s: 134, 103, 481, 13, 36).
+  double free_finger_ramp_s = 0.05;
   // MCP 40 mm: a pianist's knuckles are 40–60 mm above the keys' fronts; DIP 10 mm above the pad
   // is the distal phalanx about 30° from the key (its bone; the pad is 4.8 mm palmar of it), PIP
   // 20 mm: the middle phalanx steeper still. One setting measured, not tuned.

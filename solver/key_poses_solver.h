@@ -107,8 +107,12 @@ class PoseSolver {
   // finger_shape_in_between; Refine turns it off for a frame the shape would swing the arm in).
   bool shape_in_between_ = true;
   // The fingers ClearHand may move (bit f for finger f + 1): all at a key frame; in an
-  // in-between frame only those free at both its ends, so that no finger's way to a key bends.
+  // in-between frame those free there (KeyPoseOptions::free_finger_ramp_s).
   unsigned movable_ = (1u << kNumFingers) - 1;
+  // Of those, the ones with a target at an end of the in-between frame, and how near the nearer
+  // end is (s): their change is scaled by ramp_weight_ (near_end_s_ / free_finger_ramp_s, ≤ 1).
+  unsigned ramped_ = 0;
+  double ramp_weight_ = 1;
   // The other hand's capsules at the frame being solved (empty without other_hand).
   std::vector<PlacedCapsule> others_;
 

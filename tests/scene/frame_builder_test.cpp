@@ -578,15 +578,19 @@ TEST_P(FrameBuilderTest, PadsTrackTheModelAndKeysOnlyMoveWhenPlayed) {
   // way to the other with its pads held lowers or turns a little into the keys beside them.
   // The scale and the thumb-under study, measured when they joined this test (every bundled
   // score is here): 52 of 347 and 60 of 379 frames, nearly all of them fingers playing nothing
-  // (49 and 51), 11.3 and 11.1 mm deep, in single frames between two poses (the distal bones of
-  // the ring, middle and index fingers going down to or up from their keys).
+  // (49 and 51), in single frames between two poses: a finger on its way from one key to the
+  // next, free in the in-between frames but not at both their ends, was not moved there, and
+  // hung its distal bones into the keys beside (KeyPoseOptions::free_finger_ramp_s). With it
+  // moved: Für Elise 205 → 119 (free fingers 109 → 14), K. 545 142 → 99 (113 → 67), the chords
+  // 483 → 481 (35 → 17), the scale 52 → 7 (49 → 3), the thumb-under study 60 → 26 (51 → 20);
+  // the hands inside each other in Für Elise 79 → 73 frames.
   // The bounds below are what is reached, to keep it from getting worse.
   const std::map<std::string, ContactBound> bounds = {
-      {"fur_elise", {205, 26.9, 109, 26.9, 79}},       // of 1260 frames
-      {"k545_opening", {142, 18.9, 113, 12.8, 6}},     // of 660
-      {"chord_progression", {483, 10.3, 35, 6.3, 0}},  // of 499
-      {"c_major_scale", {52, 11.3, 49, 11.3, 0}},      // of 347
-      {"thumb_under", {60, 11.2, 51, 11.2, 0}},        // of 379
+      {"fur_elise", {119, 26.6, 14, 26.6, 73}},        // of 1260 frames
+      {"k545_opening", {99, 18.9, 67, 4.9, 6}},        // of 660
+      {"chord_progression", {481, 10.2, 17, 5.1, 0}},  // of 499
+      {"c_major_scale", {7, 6.8, 3, 4.8, 0}},          // of 347
+      {"thumb_under", {26, 7.8, 20, 7.8, 0}},          // of 379
   };
   const ContactBound& bound = bounds.at(GetParam());
   EXPECT_LE(static_cast<int>(frames_with_contact.size()), bound.frames);
