@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "core/check.h"
 #include "solver/key_poses_solver.h"
 #include "solver/kinematics.h"
 #include "solver/motion.h"
@@ -322,11 +323,15 @@ double PoseSolver::WorstEntry(const KeyFrame& fa, const KeyPose& a, const KeyFra
   }
   // Each finger may enter the keys it plays in either frame. The capsules clear at both ends
   // must stay clear in between (interval_slack_m); one left inside at either end (a playing
-  // finger, the palm: ClearHand does not move those) cannot be cleared in between either, and
-  // bisecting there would only multiply the frames.
+  // finger, the palm: ClearHand does not move those) may be in between as deep as at the deeper
+  // end, no deeper. Frames with skin in an unplayed key (scene_frame_test), with the capsules
+  // inside at an end unchecked → held: Für Elise 119 → 114, K. 545 99 → 92, the chords 481 →
+  // 481, the scale 7 → 3, the thumb-under study 26 → 21.
   PlayedKeys played{};
   std::uint32_t guarded = 0;
   const int capsules = static_cast<int>(clearance_.capsules().size());
+  PH_CHECK(capsules <= 32);
+  std::array<double, 32> allowed{};
   if (options_.hand_clearance) {
     const auto kept = [](FingerRole) { return false; };
     MarkPlayed(fa, kept, &played);
@@ -335,8 +340,7 @@ double PoseSolver::WorstEntry(const KeyFrame& fa, const KeyPose& a, const KeyFra
     for (const JointVector* q : {&a.q, &b.q}) {
       ForwardKinematics(model_, *q, &data_);
       for (int c = 0; c < capsules; ++c)
-        if ((guarded >> c & 1) && clearance_.Depth(data_, c, played, 0.0).depth_m > 0)
-          guarded &= ~(1u << c);
+        allowed[c] = std::max(allowed[c], clearance_.Depth(data_, c, played, 0.0).depth_m);
     }
   }
   // Likewise apart from the other hand: the capsules apart from it at both ends (at the times of
@@ -389,8 +393,8 @@ double PoseSolver::WorstEntry(const KeyFrame& fa, const KeyPose& a, const KeyFra
     if ((1 - s) * span > options_.onset_tolerance_s) early_bottom(s);
     for (int c = 0; c < capsules; ++c) {
       if (!(guarded >> c & 1)) continue;
-      const double depth =
-          clearance_.Depth(data_, c, played, 0.0).depth_m - options_.clearance.interval_slack_m;
+      const double depth = clearance_.Depth(data_, c, played, 0.0).depth_m -
+                           options_.clearance.interval_slack_m - allowed[c];
       if (depth > hand_worst) {
         hand_worst = depth;
         s_hand = s;

@@ -583,14 +583,16 @@ TEST_P(FrameBuilderTest, PadsTrackTheModelAndKeysOnlyMoveWhenPlayed) {
   // hung its distal bones into the keys beside (KeyPoseOptions::free_finger_ramp_s). With it
   // moved: Für Elise 205 → 119 (free fingers 109 → 14), K. 545 142 → 99 (113 → 67), the chords
   // 483 → 481 (35 → 17), the scale 52 → 7 (49 → 3), the thumb-under study 60 → 26 (51 → 20);
-  // the hands inside each other in Für Elise 79 → 73 frames.
+  // the hands inside each other in Für Elise 79 → 73 frames. A capsule inside a key at an end of
+  // an interval now held in between to its ends' depth (it was not checked): Für Elise 119 → 114,
+  // K. 545 99 → 92, the scale 7 → 3, the thumb-under study 26 → 21 (deepest 7.7 → 3.9 mm).
   // The bounds below are what is reached, to keep it from getting worse.
   const std::map<std::string, ContactBound> bounds = {
-      {"fur_elise", {119, 26.6, 14, 26.6, 73}},        // of 1260 frames
-      {"k545_opening", {99, 18.9, 67, 4.9, 6}},        // of 660
+      {"fur_elise", {114, 26.6, 12, 26.6, 73}},        // of 1260 frames
+      {"k545_opening", {92, 18.9, 66, 4.9, 6}},        // of 660
       {"chord_progression", {481, 10.2, 17, 5.1, 0}},  // of 499
-      {"c_major_scale", {7, 6.8, 3, 4.8, 0}},          // of 347
-      {"thumb_under", {26, 7.8, 20, 7.8, 0}},          // of 379
+      {"c_major_scale", {3, 6.1, 2, 4.8, 0}},          // of 347
+      {"thumb_under", {21, 4.0, 13, 4.0, 0}},          // of 379
   };
   const ContactBound& bound = bounds.at(GetParam());
   EXPECT_LE(static_cast<int>(frames_with_contact.size()), bound.frames);
