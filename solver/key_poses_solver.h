@@ -109,8 +109,8 @@ class PoseSolver {
   // The fingers ClearHand may move (bit f for finger f + 1): all at a key frame; in an
   // in-between frame those free there (KeyPoseOptions::free_finger_ramp_s).
   unsigned movable_ = (1u << kNumFingers) - 1;
-  // Of those, the ones with a target at an end of the in-between frame, and how near the nearer
-  // end is (s): their change is scaled by ramp_weight_ (near_end_s_ / free_finger_ramp_s, ≤ 1).
+  // Of those, the ones with a target at an end of the interval: their change is scaled by
+  // ramp_weight_, the time to the nearer end over KeyPoseOptions::free_finger_ramp_s (≤ 1).
   unsigned ramped_ = 0;
   double ramp_weight_ = 1;
   // The other hand's capsules at the frame being solved (empty without other_hand).
