@@ -328,7 +328,6 @@ double PoseSolver::WorstEntry(const KeyFrame& fa, const KeyPose& a, const KeyFra
   // inside at an end unchecked → held: Für Elise 119 → 114, K. 545 99 → 92, the chords 481 →
   // 481, the scale 7 → 3, the thumb-under study 26 → 21.
   PlayedKeys played{};
-  std::uint32_t guarded = 0;
   const int capsules = static_cast<int>(clearance_.capsules().size());
   PH_CHECK(capsules <= 32);
   std::array<double, 32> allowed{};
@@ -336,7 +335,6 @@ double PoseSolver::WorstEntry(const KeyFrame& fa, const KeyPose& a, const KeyFra
     const auto kept = [](FingerRole) { return false; };
     MarkPlayed(fa, kept, &played);
     MarkPlayed(fb, kept, &played);
-    guarded = (capsules >= 32 ? 0u : 1u << capsules) - 1u;
     for (const JointVector* q : {&a.q, &b.q}) {
       ForwardKinematics(model_, *q, &data_);
       for (int c = 0; c < capsules; ++c)
@@ -391,8 +389,7 @@ double PoseSolver::WorstEntry(const KeyFrame& fa, const KeyPose& a, const KeyFra
     const double s = static_cast<double>(i) / (n + 1);
     ForwardKinematics(model_, (1 - s) * a.q + s * b.q, &data_);
     if ((1 - s) * span > options_.onset_tolerance_s) early_bottom(s);
-    for (int c = 0; c < capsules; ++c) {
-      if (!(guarded >> c & 1)) continue;
+    for (int c = 0; c < capsules && options_.hand_clearance; ++c) {
       const double depth = clearance_.Depth(data_, c, played, 0.0).depth_m -
                            options_.clearance.interval_slack_m - allowed[c];
       if (depth > hand_worst) {
