@@ -76,7 +76,8 @@ struct KeyPoseOptions {
   // is inserted (solved like the others, it shortens the interpolated stretch). At a key frame, a
   // finger free there and in the key frames either side whose capsules stay deeper than
   // clearance.reseed_depth_m (a finger hooked under the keys: the step is local) is tried again
-  // from its rest shape and from a straight one, and the shape leaving the least depth is kept.
+  // from its rest shape, from a straight one and from one raised at its knuckle, and the shape
+  // leaving the least depth is kept.
   // KeyPose::clearance_depth_m is what is left. Off by default: with it, the library's patterns
   // (solver_motion_library_test, all four methods, both groups) keep their bounds, but 3 of the
   // corpus cases of that test do not (Für Elise C a: 2 false presses; Mozart's sonata facile A a: a

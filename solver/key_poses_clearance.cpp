@@ -139,13 +139,16 @@ void PoseSolver::ClearHand(const KeyPoseTargets& targets, const PlayedKeys& play
     if (attempt_from(result->q, bounded, &q)) best = deepest_moved(q);
     // A free finger caught in a hook (curled down between the keys, its pad above them but its
     // knuckles inside: the step is local and stalls there; Für Elise's left hand stretching from
-    // E2 to E3, 35 mm deep) clears from another shape of its own: its rest shape, and one
-    // lifted straight (MCP level, PIP and DIP slightly bent). Its pose is the null space's, so
-    // any shape that clears is as good; the one that leaves the least depth is kept. Only at key
-    // frames: a new shape in an in-between frame bent a finger's way to its next key (a C5 in
-    // Für Elise C b came down 1.002 ms early).
+    // E2 to E3, 35 mm deep) clears from another shape of its own: its rest shape, one lifted
+    // straight (MCP level, PIP and DIP slightly bent), and one raised at its knuckle (MCP
+    // extended to 80% of its limit, PIP bent 10°, DIP straight: in that stretch the palm is
+    // rolled and pitched toward the keys, and a level finger still points into them; Für
+    // Elise's left middle finger at 27.7 s was 26.6 mm inside G4). Its pose is the null
+    // space's, so any shape that clears is as good; the one that leaves the least depth is
+    // kept. Only at key frames: a new shape in an in-between frame bent a finger's way to its
+    // next key (a C5 in Für Elise C b came down 1.002 ms early).
     if (!in_between_ && best > options_.clearance.reseed_depth_m) {
-      for (int shape = 0; shape < 2; ++shape) {
+      for (int shape = 0; shape < 3; ++shape) {
         JointVector seed = result->q;
         unsigned moved_fingers = 0;
         for (int f = 1; f < kNumFingers; ++f) {
@@ -154,8 +157,9 @@ void PoseSolver::ClearHand(const KeyPoseTargets& targets, const PlayedKeys& play
           moved_fingers |= 1u << f;
           for (int k = 1; k < 4; ++k) {
             const double lifted = k == 1 ? 0.0 : k == 2 ? 0.35 : 0.17;
-            seed[a + k] = std::clamp(shape == 0 ? model_.q_b()[a + k] : lifted,
-                                     model_.lower()[a + k], model_.upper()[a + k]);
+            const double raised = k == 1 ? 0.8 * model_.lower()[a + k] : k == 2 ? 0.17 : 0.0;
+            const double angle = shape == 0 ? model_.q_b()[a + k] : shape == 1 ? lifted : raised;
+            seed[a + k] = std::clamp(angle, model_.lower()[a + k], model_.upper()[a + k]);
           }
         }
         if (moved_fingers == 0) break;

@@ -586,9 +586,13 @@ TEST_P(FrameBuilderTest, PadsTrackTheModelAndKeysOnlyMoveWhenPlayed) {
   // the hands inside each other in Für Elise 79 → 73 frames. A capsule inside a key at an end of
   // an interval now held in between to its ends' depth (it was not checked): Für Elise 119 → 114,
   // K. 545 99 → 92, the scale 7 → 3, the thumb-under study 26 → 21 (deepest 7.7 → 3.9 mm).
+  // A free finger still hooked at a key frame tried again raised at its knuckle as well
+  // (key_poses_clearance.cpp): Für Elise's deepest 26.6 → 17.5 mm (its free fingers 12 → 10
+  // frames, 26.6 → 6.0 mm deep; vertex-frames 6438 → 4582), but 114 → 116 frames, and the
+  // hands inside each other 73 → 76: a raised finger of one hand in the bridge meets the other.
   // The bounds below are what is reached, to keep it from getting worse.
   const std::map<std::string, ContactBound> bounds = {
-      {"fur_elise", {114, 26.6, 12, 26.6, 73}},        // of 1260 frames
+      {"fur_elise", {116, 17.5, 10, 6.1, 76}},         // of 1260 frames
       {"k545_opening", {92, 18.9, 66, 4.9, 6}},        // of 660
       {"chord_progression", {481, 10.2, 17, 5.1, 0}},  // of 499
       {"c_major_scale", {3, 6.1, 2, 4.8, 0}},          // of 347
