@@ -147,9 +147,14 @@ Eigen::Vector3d Keyboard::StrikePoint(int pitch, const StrikeContext& context) c
   const double black_front_z = k.notch_z - options_.gap_m;
   if (in_among_black && finger != 1) {
     // The narrow back part (C8 has none narrower: its back part is its full width), when the
-    // finger fits between the black keys there with a gap to each side: a finger pressed 10 mm
-    // down between them would otherwise take both black neighbours down with its sides.
-    if (k.back_x_max - k.back_x_min >= options_.finger_width_m + 2 * options_.gap_m) {
+    // finger fits between the black keys there with a gap to each side (a finger pressed 10 mm
+    // down between them would otherwise take both black neighbours down with its sides), and
+    // when the hand is not stretched across an octave (an extended finger lies over them).
+    const auto [lowest, highest] =
+        std::minmax_element(context.neighbour_pitches.begin(), context.neighbour_pitches.end());
+    const bool stretched =
+        std::max(*highest, pitch) - std::min(*lowest, pitch) >= options_.stretch_semitones;
+    if (!stretched && k.back_x_max - k.back_x_min >= options_.finger_width_m + 2 * options_.gap_m) {
       const double x = 0.5 * (k.back_x_min + k.back_x_max);
       return {x, k.top_y, black_front_z - kWhiteStrikeBackIn};
     }

@@ -46,6 +46,12 @@ struct KeyboardOptions {
   // (scene_frame_test), but three corpus cases of solver_motion_library_test broke (Für Elise
   // A b and C b struck a note 14 and 7 ms early, the sonatina's C b had a pose out of reach).
   double finger_width_m = 0.0;
+  // A hand whose notes around a note (StrikeContext) span at least this many semitones is
+  // stretched: its long fingers are extended, and an extended finger lies across the black keys
+  // beside a white key's back part instead of dropping between them, so it strikes the white
+  // key's front part, in front of the black keys (Für Elise's left hand on E2–E3–G#3 with
+  // 5-2-1: on E3's back part the index's middle phalanx was 17 mm inside D#3).
+  int stretch_semitones = 12;
 };
 
 // One key in frame K (x toward the treble, y up, z toward the player), metres. A white key is
@@ -109,11 +115,13 @@ class Keyboard {
   //    behind the front edge for fingers 2–4, 25 mm for 5, 20 mm for the thumb;
   //  white key among black keys: fingers 2–5 on the back part's centre line, 12 mm behind the
   //    black keys' front ends (the hand reaches in), when that back part is at least
-  //    finger_width_m + 2 gaps wide (always with the default 0); a finger wider than that (with
-  //    16 mm, every key but A0 and C8) cannot go down between the black keys without pressing
-  //    them with its sides, and strikes the front part's centre line 10 mm in front of the black
-  //    keys' front ends (and at least 30 mm behind the front edge); the thumb stays on the front
-  //    part, 45 mm behind the front edge, just in front of the black keys.
+  //    finger_width_m + 2 gaps wide (always with the default 0) and the hand is not stretched
+  //    (its notes around this one span less than stretch_semitones); a finger wider than that
+  //    (with 16 mm, every key but A0 and C8) cannot go down between the black keys without
+  //    pressing them with its sides, and a stretched hand's extended finger lies across them:
+  //    both strike the front part's centre line 10 mm in front of the black keys' front ends
+  //    (and at least 30 mm behind the front edge); the thumb stays on the front part, 45 mm
+  //    behind the front edge, just in front of the black keys.
   Eigen::Vector3d StrikePoint(int pitch, const StrikeContext& context) const;
 
   // The point p_K (on the key's top at rest) once the key is pressed by a fraction 0..1 of its

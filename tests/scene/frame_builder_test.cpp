@@ -590,9 +590,14 @@ TEST_P(FrameBuilderTest, PadsTrackTheModelAndKeysOnlyMoveWhenPlayed) {
   // (key_poses_clearance.cpp): Für Elise's deepest 26.6 → 17.5 mm (its free fingers 12 → 10
   // frames, 26.6 → 6.0 mm deep; vertex-frames 6438 → 4582), but 114 → 116 frames, and the
   // hands inside each other 73 → 76: a raised finger of one hand in the bridge meets the other.
+  // A hand stretched across an octave strikes a white key among black keys on its front part
+  // (KeyboardOptions::stretch_semitones): Für Elise 116 → 102 frames, deepest 17.5 → 9.9 mm
+  // (frames 10 mm deep or more 29 → 0; long fingers in the black key beside theirs 59 → 32
+  // frames), vertex-frames 4582 → 2156, free fingers 10 → 9 (6.0 → 5.2 mm), the hands inside
+  // each other 76 → 78; the other scores unchanged.
   // The bounds below are what is reached, to keep it from getting worse.
   const std::map<std::string, ContactBound> bounds = {
-      {"fur_elise", {116, 17.5, 10, 6.1, 76}},         // of 1260 frames
+      {"fur_elise", {102, 9.9, 9, 5.3, 78}},           // of 1260 frames
       {"k545_opening", {92, 18.9, 66, 4.9, 6}},        // of 660
       {"chord_progression", {481, 10.2, 17, 5.1, 0}},  // of 499
       {"c_major_scale", {3, 6.1, 2, 4.8, 0}},          // of 347

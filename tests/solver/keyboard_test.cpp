@@ -153,6 +153,16 @@ TEST(KeyboardTest, StrikePointsLieOnTheirKeysTop) {
   EXPECT_LT(thumb_in.z(), thumb_out.z());
   EXPECT_LT(e_out.z(), thumb_out.z());  // the thumb strikes nearer the front
   EXPECT_NEAR(e_out.z(), -0.030, kTol);
+  // A hand stretched across an octave (Für Elise's left hand on E2–E3–G#3, 5-2-1) has its index
+  // extended: on E3 it strikes in front of D#3, not between D#3 and F3; within a sixth (C3–G#3)
+  // it still reaches in.
+  const std::vector<int> stretch = {40, 56}, sixth = {48, 56};
+  const Eigen::Vector3d e3_stretched = kb.StrikePoint(52, {2, stretch});
+  const Eigen::Vector3d e3_in = kb.StrikePoint(52, {2, sixth});
+  EXPECT_NEAR(e3_stretched.z(), kb.key(51).front_z + 0.010, kTol);
+  EXPECT_NEAR(e3_stretched.x(), kb.key(52).centre_x, kTol);
+  EXPECT_LT(e3_in.z(), kb.key(52).notch_z);
+  EXPECT_NEAR(e3_in.x(), 0.5 * (kb.key(52).back_x_min + kb.key(52).back_x_max), kTol);
   // A 16 mm finger does not fit E4's back part (13.7 mm between D#4 and F4 less a gap each
   // side): it strikes the front part's centre line 10 mm in front of the black keys.
   KeyboardOptions wide;
