@@ -594,14 +594,19 @@ TEST_P(FrameBuilderTest, PadsTrackTheModelAndKeysOnlyMoveWhenPlayed) {
   // (KeyboardOptions::stretch_semitones): Für Elise 116 → 102 frames, deepest 17.5 → 9.9 mm
   // (frames 10 mm deep or more 29 → 0; long fingers in the black key beside theirs 59 → 32
   // frames), vertex-frames 4582 → 2156, free fingers 10 → 9 (6.0 → 5.2 mm), the hands inside
-  // each other 76 → 78; the other scores unchanged.
+  // each other 76 → 78; the other scores unchanged. The pads waiting over their keys 4 mm
+  // above them instead of 3 (KeyFrameOptions::over_m: a steep fingertip reaches below its pad
+  // point): Für Elise 102 → 59 (vertex-frames 2156 → 1266, the hands 78 → 73), K. 545 92 → 76
+  // (free fingers 66 → 52, 4.9 → 3.2 mm), the chords 481 → 479 but deeper (10.2 → 15.6 mm,
+  // frames 10 mm deep or more 33 → 68), the scale 3 → 7, the thumb-under study 21 → 16 (3.9 →
+  // 4.9 mm).
   // The bounds below are what is reached, to keep it from getting worse.
   const std::map<std::string, ContactBound> bounds = {
-      {"fur_elise", {102, 9.9, 9, 5.3, 78}},           // of 1260 frames
-      {"k545_opening", {92, 18.9, 66, 4.9, 6}},        // of 660
-      {"chord_progression", {481, 10.2, 17, 5.1, 0}},  // of 499
-      {"c_major_scale", {3, 6.1, 2, 4.8, 0}},          // of 347
-      {"thumb_under", {21, 4.0, 13, 4.0, 0}},          // of 379
+      {"fur_elise", {59, 9.9, 6, 5.1, 73}},           // of 1260 frames
+      {"k545_opening", {76, 18.9, 52, 3.2, 6}},       // of 660
+      {"chord_progression", {479, 15.6, 0, 0.0, 0}},  // of 499
+      {"c_major_scale", {7, 6.3, 2, 3.8, 0}},         // of 347
+      {"thumb_under", {16, 4.9, 13, 4.9, 0}},         // of 379
   };
   const ContactBound& bound = bounds.at(GetParam());
   EXPECT_LE(static_cast<int>(frames_with_contact.size()), bound.frames);

@@ -47,7 +47,7 @@ TEST(KeyFramesTest, OneNoteGroupB) {
   const Eigen::Vector3d strike = StrikePoints(p, kb)[0];
   const FingerTarget& pre = At(frames, 0.9, 2);
   EXPECT_EQ(pre.role, FingerRole::kPreKeying);
-  EXPECT_NEAR(pre.p_KF.y(), kb.key(60).top_y + 0.003, 1e-12);  // y_over
+  EXPECT_NEAR(pre.p_KF.y(), kb.key(60).top_y + o.over_m, 1e-12);  // y_over
   const FingerTarget& key = At(frames, 1.0, 2);
   EXPECT_EQ(key.role, FingerRole::kKeying);
   EXPECT_NEAR(key.p_KF.y(), kb.PressedHeight(60, {2, {}}), 1e-12);  // y_key
