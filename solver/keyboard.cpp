@@ -149,7 +149,8 @@ Eigen::Vector3d Keyboard::StrikePoint(int pitch, const StrikeContext& context) c
     // The narrow back part (C8 has none narrower: its back part is its full width), when the
     // finger fits between the black keys there with a gap to each side (a finger pressed 10 mm
     // down between them would otherwise take both black neighbours down with its sides), and
-    // when the hand is not stretched across an octave (an extended finger lies over them).
+    // when the hand is not stretched across an octave (an extended finger lies over them). The
+    // neighbours are not empty here: one of them is the black key near.
     const auto [lowest, highest] =
         std::minmax_element(context.neighbour_pitches.begin(), context.neighbour_pitches.end());
     const bool stretched =
