@@ -20,8 +20,8 @@ struct KeyFrameOptions {
   // y_over − y_top: the striking pad this far above its key. A steep fingertip reaches up to
   // ~4.5 mm below its pad point (the distal phalanx's last quarter); with 3 mm the tips of
   // fingers waiting over their keys were up to 2.8 mm inside them (K. 545's left little finger
-  // over E3 for 0.8 s), more than the skin gives (2 mm). 5 and 6 mm clear more still, but struck
-  // corpus notes early (scene_frame_test, solver_motion_library_test).
+  // over E3 for 0.8 s), more than the skin gives (2 mm). 5 and 6 mm clear more still
+  // (scene_frame_test), but struck corpus notes early (solver_motion_library_test).
   double over_m = 0.004;
   // A held key stays down until its release: the finger holds at the release moment and is
   // y_over above the key release_lift_s later, so the key rises just after the note ends (a
