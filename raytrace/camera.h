@@ -26,6 +26,9 @@ class Camera {
   // A ray through film position (x, y) in pixels (0,0 the top-left corner of the image) and
   // lens sample `lens` in [0, 1)².
   Ray GenerateRay(Vec2 film_px, Vec2 lens) const;
+  // The image size it was made for, pixels.
+  int width() const { return width_; }
+  int height() const { return height_; }
   // False for a pinhole, whose rays ignore the lens sample.
   bool UsesLens() const { return params_.aperture_radius_m > 0; }
   // Distance along the view axis −z_C of a world point (m): the depth AOV.

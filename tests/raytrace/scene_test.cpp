@@ -4,7 +4,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <random>
+#include <vector>
 
 #include "core/error.h"
 #include "raytrace/camera.h"
@@ -174,6 +176,54 @@ TEST(Camera, CentreRayLooksAtTheTargetAndThinLensFocuses) {
   EXPECT_LT(Length(pa - pb), 1e-5f);
   p.fov_y_deg = 0;
   EXPECT_THROW(Camera(p, 4, 4), Error);
+}
+
+// The benchmark's incoherent rays (testing::DiffuseRays) are what they say: each starts on a
+// surface the camera sees (the camera's ray towards it stops there), leaves it on the camera's
+// side, and is cosine-distributed about its normal: E[cos θ] = 2/3, E[cos² θ] = 1/2.
+TEST(DiffuseRays, StartOnVisibleSurfacesCosineDistributed) {
+  Scene scene;
+  testing::LoadCornellBox(&scene);
+  scene.Commit();
+  const CameraParams params = testing::CornellCamera();
+  const Camera camera(params, 64, 64);
+  constexpr int kRays = 20000;
+  const std::vector<RawRay> rays = testing::DiffuseRays(scene, camera, kRays, 3);
+  ASSERT_EQ(rays.size(), static_cast<size_t>(kRays));
+  EXPECT_EQ(testing::DiffuseRays(scene, camera, 100, 3)[99].dir.x, rays[99].dir.x);
+  double sum_cos = 0, sum_cos2 = 0;
+  int counted = 0, other_wall = 0;
+  for (const RawRay& r : rays) {
+    EXPECT_NEAR(Length(r.dir), 1, 1e-5);
+    const Vec3 to = r.org - params.eye;
+    const auto hit = scene.Intersect(Ray{params.eye, Normalize(to)});
+    ASSERT_TRUE(hit);
+    EXPECT_NEAR(hit->t, Length(to), 1e-3);
+    const Vec3 n = Dot(hit->ng, to) < 0 ? hit->ng : -hit->ng;
+    const double c = Dot(r.dir, n);
+    // In a corner the ray from the eye may find the other wall, within the origin's offset.
+    if (c < 0) {
+      ++other_wall;
+      continue;
+    }
+    ++counted;
+    sum_cos += c;
+    sum_cos2 += c * c;
+  }
+  EXPECT_LT(other_wall, kRays / 1000);
+  // Var cos θ = 1/2 − 4/9 = 1/18, Var cos² θ = 1/3 − 1/4 = 1/12: five standard errors.
+  EXPECT_NEAR(sum_cos / counted, 2.0 / 3, 5 * std::sqrt(1.0 / 18 / counted));
+  EXPECT_NEAR(sum_cos2 / counted, 0.5, 5 * std::sqrt(1.0 / 12 / counted));
+}
+
+// A camera that sees no geometry has no diffuse rays to give: an error, not a hang.
+TEST(DiffuseRays, ACameraSeeingNothingIsAnError) {
+  Scene scene;
+  testing::LoadCornellBox(&scene);
+  scene.Commit();
+  CameraParams away = testing::CornellCamera();
+  away.look_at = away.eye + (away.eye - away.look_at);
+  EXPECT_THROW(testing::DiffuseRays(scene, Camera(away, 8, 8), 10, 1), Error);
 }
 
 }  // namespace

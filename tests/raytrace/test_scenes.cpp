@@ -1,6 +1,13 @@
 // Builders for the raytrace test scenes.
 #include "tests/raytrace/test_scenes.h"
 
+#include <chrono>
+#include <ctime>
+#include <random>
+#include <thread>
+
+#include "core/error.h"
+#include "raytrace/bsdf.h"
 #include "raytrace/obj_loader.h"
 #include "tests/test_util.h"
 
@@ -138,6 +145,51 @@ CameraParams DenoiseSceneCamera() {
   c.look_at = {0, 0.3f, 0};
   c.fov_y_deg = 38;
   return c;
+}
+
+std::vector<RawRay> DiffuseRays(const Scene& scene, const Camera& camera, size_t n, uint32_t seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<float> uni(0, 1);
+  std::vector<RawRay> rays;
+  rays.reserve(n);
+  // A camera that sees nothing would loop for ever: give up after this many misses in a row.
+  constexpr int kMaxMisses = 1000;
+  int misses = 0;
+  while (rays.size() < n) {
+    const Ray primary = camera.GenerateRay({uni(rng) * static_cast<float>(camera.width()),
+                                            uni(rng) * static_cast<float>(camera.height())},
+                                           {0.5f, 0.5f});
+    const std::optional<SurfaceHit> hit = scene.Intersect(primary);
+    if (!hit) {
+      if (++misses > kMaxMisses) throw Error("DiffuseRays: the camera sees no geometry");
+      continue;
+    }
+    misses = 0;
+    const Vec3 n_facing = Dot(hit->ng, primary.d) < 0 ? hit->ng : -hit->ng;
+    const Vec3 d = Frame::FromZ(n_facing).ToWorld(SampleCosineHemisphere({uni(rng), uni(rng)}));
+    rays.push_back({OffsetRayOrigin(hit->p, hit->ng, d), d});
+  }
+  return rays;
+}
+
+double RawRayRate(const Scene& scene, const std::vector<RawRay>& rays, int threads, int repeats,
+                  double* per_cpu_s) {
+  const auto cpu_seconds = [] { return static_cast<double>(std::clock()) / CLOCKS_PER_SEC; };
+  const double cpu0 = cpu_seconds();
+  const auto start = std::chrono::steady_clock::now();
+  std::vector<std::thread> pool;
+  for (int t = 0; t < threads; ++t) {
+    pool.emplace_back([&] {
+      for (int k = 0; k < repeats; ++k)
+        scene.bvh().IntersectRaw(rays);
+    });
+  }
+  for (std::thread& th : pool)
+    th.join();
+  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double total = static_cast<double>(rays.size()) * repeats * threads;
+  if (per_cpu_s) *per_cpu_s = total / (cpu_seconds() - cpu0);
+  return total / s;
 }
 
 }  // namespace ph::raytrace::testing
