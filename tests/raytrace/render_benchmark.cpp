@@ -2,7 +2,6 @@
 // same ~100k-triangle scene, BVH build, and per-frame refit of a deforming 50k-triangle mesh.
 #include <benchmark/benchmark.h>
 
-#include <chrono>
 #include <cmath>
 #include <ctime>
 #include <random>
@@ -31,7 +30,11 @@ void BuildBenchmarkScene(Scene* scene, const DeviceOptions&) {
   scene->Commit();
 }
 
-std::vector<RawRay> IncoherentRays(size_t n) {
+// Rays from uniformly random points inside the box in uniformly random directions: the raw
+// baseline before DiffuseRays, kept as a second figure (volume_cpu_ratio). They start in open
+// space, mostly far from any surface, and reach the walls sooner than rays leaving a wall do:
+// Embree traces them about 1.3 times as fast as the diffuse rays of a path's bounces.
+std::vector<RawRay> VolumeRays(size_t n) {
   std::mt19937 rng(11);
   std::uniform_real_distribution<float> uni(0, 1);
   std::vector<RawRay> rays(n);
@@ -48,29 +51,10 @@ double CpuSeconds() {
   return static_cast<double>(std::clock()) / CLOCKS_PER_SEC;
 }
 
-// rtcIntersect1 on incoherent rays from inside the box, on as many threads as the renderer.
-// Returns rays per wall-clock second; *per_cpu_s gets rays per CPU second (all threads), the
-// fairer figure on a machine shared with other jobs.
-double RawRate(const Scene& scene, int threads, double* per_cpu_s) {
-  const std::vector<RawRay> rays = IncoherentRays(1 << 21);
-  const double cpu0 = CpuSeconds();
-  const auto start = std::chrono::steady_clock::now();
-  std::vector<std::thread> pool;
-  constexpr int kRepeats = 4;
-  for (int t = 0; t < threads; ++t) {
-    pool.emplace_back([&] {
-      for (int k = 0; k < kRepeats; ++k)
-        benchmark::DoNotOptimize(scene.bvh().IntersectRaw(rays));
-    });
-  }
-  for (auto& th : pool)
-    th.join();
-  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  const double total = static_cast<double>(rays.size()) * kRepeats * threads;
-  *per_cpu_s = total / (CpuSeconds() - cpu0);
-  return total / s;
-}
-
+// The whole renderer's rays (closest-hit and shadow) per CPU second against Embree's raw
+// rtcIntersect1 on incoherent rays of the same scene, on as many threads as the renderer: the
+// diffuse rays of ray-traversal benchmarks (testing::DiffuseRays, from the benchmark camera's
+// first hits; cpu_ratio, the figure of issue 9's target) and the volume rays (volume_cpu_ratio).
 void RendererVsRaw(benchmark::State& state, const char* isa) {
   DeviceOptions device;
   device.max_isa = isa;
@@ -82,31 +66,30 @@ void RendererVsRaw(benchmark::State& state, const char* isa) {
   o.spp = static_cast<int>(state.range(1));
   const int threads = static_cast<int>(std::thread::hardware_concurrency());
   const Camera camera(testing::CornellCamera(), o.width, o.height);
+  testing::RawRateBracket diffuse{scene, testing::DiffuseRays(scene, camera, 1 << 21, 5), threads};
+  testing::RawRateBracket volume{scene, VolumeRays(1 << 21), threads};
+  diffuse.Before();
+  volume.Before();
   RenderStats stats;
   double cpu = 0;
-  // The raw rate is taken before and after the render and averaged, so that a change in the
-  // machine's load during the render moves both sides alike; raw_spread shows how much it
-  // moved (runs with a spread of more than a few percent are not worth quoting).
-  double raw_cpu_before = 0;
-  const double raw_before = RawRate(scene, threads, &raw_cpu_before);
   for (auto _ : state) {
     const double cpu0 = CpuSeconds();
     benchmark::DoNotOptimize(Render(scene, camera, o, &stats));
     cpu = CpuSeconds() - cpu0;
   }
-  const double renderer = stats.TotalRays() / stats.seconds;
-  double raw_cpu_after = 0;
-  const double raw_after = RawRate(scene, threads, &raw_cpu_after);
-  const double raw = 0.5 * (raw_before + raw_after);
-  const double raw_cpu = 0.5 * (raw_cpu_before + raw_cpu_after);
-  state.counters["raw_spread"] = std::abs(raw_cpu_after - raw_cpu_before) / raw_cpu;
-  state.counters["renderer_Mrays_cpu_s"] = stats.TotalRays() / cpu * 1e-6;
-  state.counters["raw_Mrays_cpu_s"] = raw_cpu * 1e-6;
-  state.counters["cpu_ratio"] = stats.TotalRays() / cpu / raw_cpu;
+  double spread = 0, volume_spread = 0;
+  const double raw = diffuse.After(&spread);
+  const double raw_volume = volume.After(&volume_spread);
+  const double renderer = stats.TotalRays() / cpu;
+  state.counters["renderer_Mrays_cpu_s"] = renderer * 1e-6;
+  state.counters["renderer_Mrays_s"] = stats.TotalRays() / stats.seconds * 1e-6;
+  state.counters["raw_Mrays_cpu_s"] = raw * 1e-6;
+  state.counters["raw_spread"] = spread;
+  state.counters["cpu_ratio"] = renderer / raw;
+  state.counters["raw_volume_Mrays_cpu_s"] = raw_volume * 1e-6;
+  state.counters["volume_spread"] = volume_spread;
+  state.counters["volume_cpu_ratio"] = renderer / raw_volume;
   state.counters["triangles"] = static_cast<double>(scene.TriangleCount());
-  state.counters["renderer_Mrays_s"] = renderer * 1e-6;
-  state.counters["raw_Mrays_s"] = raw * 1e-6;
-  state.counters["ratio"] = renderer / raw;
   state.counters["shadow_fraction"] = static_cast<double>(stats.rays.shadow) / stats.TotalRays();
   state.counters["nonfinite"] = static_cast<double>(stats.non_finite);
 }
@@ -144,12 +127,12 @@ void BM_RendererOnly(benchmark::State& state) {
 }
 BENCHMARK(BM_RendererOnly)->Args({96, 8})->Iterations(1)->Unit(benchmark::kSecond);
 
-// Embree's raw rtcIntersect1 on 2^16 incoherent rays on one thread, for callgrind
+// Embree's raw rtcIntersect1 on 2^16 volume rays on one thread, for callgrind
 // (`--toggle-collect='ph::raytrace::EmbreeScene::IntersectRaw*'`).
 void BM_RawOnly(benchmark::State& state) {
   Scene scene;
   BuildBenchmarkScene(&scene, {});
-  const std::vector<RawRay> rays = IncoherentRays(1 << 16);
+  const std::vector<RawRay> rays = VolumeRays(1 << 16);
   for (auto _ : state)
     benchmark::DoNotOptimize(scene.bvh().IntersectRaw(rays));
 }

@@ -1,17 +1,21 @@
 // Per-frame cost of the scene: skinning both arms and refitting their BVHs (issue 5's target is
 // under 5 ms a frame at the default mesh density), and the whole Build(t) with the keys, without
-// and with motion blur.
+// and with motion blur; and the renderer's rays per second against Embree's raw rate on a frame.
 #include <benchmark/benchmark.h>
 
 #include <array>
+#include <ctime>
 #include <memory>
+#include <thread>
 #include <vector>
 
+#include "raytrace/render.h"
 #include "scene/frame_builder.h"
 #include "scene/key_contact.h"
 #include "scores/reader.h"
 #include "solver/fingering.h"
 #include "solver/motion_builder.h"
+#include "tests/raytrace/test_scenes.h"
 #include "tests/test_util.h"
 
 namespace ph::scene {
@@ -117,6 +121,41 @@ void BM_Setup(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_Setup)->Unit(benchmark::kSecond)->Iterations(1);
+
+// Issue 9's measure on the frame the renderer exists for: Für Elise at 5 s from the overhead
+// camera, with the default look (the skin's random walk, the softboxes and the studio
+// environment), the whole renderer's rays (closest-hit and shadow) per CPU second against
+// Embree's raw rtcIntersect1 on diffuse rays of the same scene (raytrace::testing::DiffuseRays),
+// taken before and after the render on as many threads. Arguments: image side, samples a pixel.
+void BM_RendererVsRawFrame(benchmark::State& state) {
+  Fixture& f = Shared();
+  const raytrace::Scene& scene = f.builder->Build(5.0);
+  raytrace::RenderOptions o;
+  o.width = o.height = static_cast<int>(state.range(0));
+  o.spp = static_cast<int>(state.range(1));
+  const raytrace::Camera camera(f.builder->Camera("overhead", 1.0), o.width, o.height);
+  raytrace::testing::RawRateBracket raw{scene,
+                                        raytrace::testing::DiffuseRays(scene, camera, 1 << 20, 5),
+                                        static_cast<int>(std::thread::hardware_concurrency())};
+  raw.Before();
+  raytrace::RenderStats stats;
+  double cpu = 0;
+  for (auto _ : state) {
+    const std::clock_t c0 = std::clock();
+    benchmark::DoNotOptimize(raytrace::Render(scene, camera, o, &stats));
+    cpu = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
+  }
+  double spread = 0;
+  const double raw_rate = raw.After(&spread);
+  const double renderer = static_cast<double>(stats.TotalRays()) / cpu;
+  state.counters["triangles"] = static_cast<double>(scene.TriangleCount());
+  state.counters["renderer_Mrays_cpu_s"] = renderer * 1e-6;
+  state.counters["raw_Mrays_cpu_s"] = raw_rate * 1e-6;
+  state.counters["raw_spread"] = spread;
+  state.counters["cpu_ratio"] = renderer / raw_rate;
+  state.counters["shadow_fraction"] = static_cast<double>(stats.rays.shadow) / stats.TotalRays();
+}
+BENCHMARK(BM_RendererVsRawFrame)->Args({512, 64})->Iterations(1)->Unit(benchmark::kSecond);
 
 }  // namespace
 }  // namespace ph::scene
