@@ -3,7 +3,6 @@
 #include <benchmark/benchmark.h>
 
 #include <cmath>
-#include <ctime>
 #include <random>
 #include <string>
 #include <thread>
@@ -14,6 +13,7 @@
 namespace ph::raytrace {
 namespace {
 
+using testing::CpuSeconds;
 using testing::MakeSphere;
 
 // The Cornell box with six spheres of 16k triangles each: ~98k triangles, an area light (the
@@ -45,10 +45,6 @@ std::vector<RawRay> VolumeRays(size_t n) {
     r.dir = {s * std::cos(phi), s * std::sin(phi), z};
   }
   return rays;
-}
-
-double CpuSeconds() {
-  return static_cast<double>(std::clock()) / CLOCKS_PER_SEC;
 }
 
 // The whole renderer's rays (closest-hit and shadow) per CPU second against Embree's raw

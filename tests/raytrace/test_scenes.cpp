@@ -172,10 +172,13 @@ std::vector<RawRay> DiffuseRays(const Scene& scene, const Camera& camera, size_t
   return rays;
 }
 
+double CpuSeconds() {
+  return static_cast<double>(std::clock()) / CLOCKS_PER_SEC;
+}
+
 double RawRayRate(const Scene& scene, const std::vector<RawRay>& rays, int threads, int repeats,
                   double* per_cpu_s) {
-  const auto cpu_seconds = [] { return static_cast<double>(std::clock()) / CLOCKS_PER_SEC; };
-  const double cpu0 = cpu_seconds();
+  const double cpu0 = CpuSeconds();
   const auto start = std::chrono::steady_clock::now();
   std::vector<std::thread> pool;
   for (int t = 0; t < threads; ++t) {
@@ -188,7 +191,7 @@ double RawRayRate(const Scene& scene, const std::vector<RawRay>& rays, int threa
     th.join();
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   const double total = static_cast<double>(rays.size()) * repeats * threads;
-  if (per_cpu_s) *per_cpu_s = total / (cpu_seconds() - cpu0);
+  if (per_cpu_s) *per_cpu_s = total / (CpuSeconds() - cpu0);
   return total / s;
 }
 

@@ -41,6 +41,9 @@ CameraParams DenoiseSceneCamera();
 // camera's side: the rays a path tracer's bounces trace. The same rays for the same seed.
 std::vector<RawRay> DiffuseRays(const Scene& scene, const Camera& camera, size_t n, uint32_t seed);
 
+// CPU seconds of the process so far (all threads), the clock the ray rates are measured by.
+double CpuSeconds();
+
 // Embree's raw rtcIntersect1 over `rays`, `repeats` times on each of `threads` threads at once:
 // rays per wall-clock second, and in *per_cpu_s rays per CPU second of the process (all threads:
 // the fairer figure on a machine shared with other jobs).

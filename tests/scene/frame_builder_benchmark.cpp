@@ -4,7 +4,6 @@
 #include <benchmark/benchmark.h>
 
 #include <array>
-#include <ctime>
 #include <memory>
 #include <thread>
 #include <vector>
@@ -141,9 +140,9 @@ void BM_RendererVsRawFrame(benchmark::State& state) {
   raytrace::RenderStats stats;
   double cpu = 0;
   for (auto _ : state) {
-    const std::clock_t c0 = std::clock();
+    const double cpu0 = raytrace::testing::CpuSeconds();
     benchmark::DoNotOptimize(raytrace::Render(scene, camera, o, &stats));
-    cpu = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
+    cpu = raytrace::testing::CpuSeconds() - cpu0;
   }
   double spread = 0;
   const double raw_rate = raw.After(&spread);
