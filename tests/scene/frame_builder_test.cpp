@@ -602,9 +602,9 @@ TEST_P(FrameBuilderTest, PadsTrackTheModelAndKeysOnlyMoveWhenPlayed) {
   // 4.9 mm).
   // The bounds below are what is reached, to keep it from getting worse. K. 545's frames are not
   // stable under noise: both shoulders moved along x by 1 nm gave 88 and 104 frames (free fingers
-  // 64 and 66), by 1 µm 96, and a round capsule's floor computed as R·diag(r²)·Rᵀ instead of r²·I
-  // 91; the other four moved by at most one frame. A K. 545 failure after a change that is not
-  // meant to touch it may be that noise: judge such a change on the other scores.
+  // 64 and 66), by 1 µm 96, and the capsules' key floors computed in a form equal up to rounding
+  // (about 1e-16) 91; the other four moved by at most one frame. A K. 545 failure after a change
+  // that is not meant to touch it may be that noise: judge such a change on the other scores.
   const std::map<std::string, ContactBound> bounds = {
       {"fur_elise", {59, 9.9, 6, 5.1, 73}},           // of 1260 frames
       {"k545_opening", {76, 18.9, 52, 3.2, 6}},       // of 660
