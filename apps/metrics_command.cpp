@@ -32,6 +32,8 @@ void PrintText(const LoadedMotion& l, const solver::MotionMetrics& m) {
   std::printf("prior energy E(q): mean %.3f max %.3f\n", m.mean_prior_energy, m.max_prior_energy);
   std::printf("fingertips: peak speed %.3f m/s, mean squared jerk %.4g (m/s^3)^2\n",
               m.peak_fingertip_speed_mps, m.mean_squared_jerk);
+  std::printf("arm joints: peak speed %.2f rad/s, %ld snaps (faster than %.0f rad/s)\n",
+              m.peak_arm_speed_rad_s, m.arm_snaps, solver::MetricsOptions{}.arm_snap_rad_s);
   std::printf("key poses: %d, %d unreachable, IK residual mean %.4f mm max %.4f mm\n", m.key_poses,
               m.unreachable_poses, 1e3 * m.mean_ik_residual_m, 1e3 * m.max_ik_residual_m);
   std::printf("warnings: %zu\n", l.warnings.size());

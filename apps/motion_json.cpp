@@ -148,6 +148,8 @@ json MetricsJson(const solver::MotionMetrics& m) {
           {"max_prior_energy", m.max_prior_energy},
           {"peak_fingertip_speed_mps", m.peak_fingertip_speed_mps},
           {"mean_squared_jerk", m.mean_squared_jerk},
+          {"peak_arm_speed_rad_s", m.peak_arm_speed_rad_s},
+          {"arm_snaps", m.arm_snaps},
           {"key_poses", m.key_poses},
           {"unreachable_poses", m.unreachable_poses},
           {"mean_ik_residual_m", m.mean_ik_residual_m},

@@ -138,11 +138,19 @@ MotionMetrics ComputeMotionMetrics(const Motion& motion, const std::vector<score
   std::vector<std::array<Eigen::Vector3d, 2 * kNumFingers>> history;  // last four frames
   double energy_sum = 0, jerk_sum = 0;
   long jerk_count = 0;
+  std::array<JointVector, 2> previous_q;
   for (int k = 0; k < frames; ++k) {
     const double t = motion.start_s() + k * dt;
     for (int s = 0; s < 2; ++s) {
       const ArmModel& model = s == 0 ? left : right;
       const JointVector q = motion.Sample(model.side(), t);
+      if (k > 0) {
+        const double speed =
+            (q - previous_q[s]).head<kWristDeviation + 1>().cwiseAbs().maxCoeff() * o.fps;
+        m.peak_arm_speed_rad_s = std::max(m.peak_arm_speed_rad_s, speed);
+        m.arm_snaps += speed > o.arm_snap_rad_s;
+      }
+      previous_q[s] = q;
       for (int j = 0; j < kNumJoints; ++j)
         m.limit_violations += q(j) < model.lower()(j) - 1e-9 || q(j) > model.upper()(j) + 1e-9;
       const double e = model.PriorEnergy(q);

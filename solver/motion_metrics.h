@@ -30,6 +30,10 @@ struct MetricsOptions {
   // of the key's previous note).
   double bottom_fraction = 0.995;
   double onset_search_s = 0.15;
+  // An arm joint (shoulder to wrist) turning faster than this between two frames is a snap,
+  // rad/s: 15 rad/s is about twice the fastest wrist and elbow motion of playing, and a jump
+  // between two arm configurations (the solver's, within a few milliseconds) is far above it.
+  double arm_snap_rad_s = 15.0;
 };
 
 struct MotionMetrics {
@@ -57,6 +61,10 @@ struct MotionMetrics {
   // Fingertip pads of both hands, by finite differences at fps: m/s and (m/s³)².
   double peak_fingertip_speed_mps = 0;
   double mean_squared_jerk = 0;
+  // The arm joints (shoulder to wrist, both arms), by differences at fps: the fastest, rad/s,
+  // and the frame-to-frame steps (per arm) with one faster than MetricsOptions::arm_snap_rad_s.
+  double peak_arm_speed_rad_s = 0;
+  long arm_snaps = 0;
   // Key poses (both arms).
   int key_poses = 0, unreachable_poses = 0;
   double mean_ik_residual_m = 0, max_ik_residual_m = 0;

@@ -354,17 +354,19 @@ TEST(MotionMetricsTest, OnsetAtAKeyPoseBetweenTheGridPoints) {
   EXPECT_GT(second->error_s, -1e-3);
 }
 
+// `model`'s arm at q_b from 0 to 2 s.
+ArmTrack StillTrack(const ArmModel& model) {
+  ArmTrack t;
+  t.time_s = {0.0, 2.0};
+  t.q = {model.q_b(), model.q_b()};
+  t.residual_m = {0, 0};
+  t.status = {IkStatus::kConverged, IkStatus::kConverged};
+  return t;
+}
+
 TEST(MotionMetricsTest, ArmsAtRestPlayNothing) {
   const ArmModel left(ArmModelOptions{}, Side::kLeft), right(ArmModelOptions{}, Side::kRight);
-  auto still = [](const ArmModel& model) {
-    ArmTrack t;
-    t.time_s = {0.0, 2.0};
-    t.q = {model.q_b(), model.q_b()};
-    t.residual_m = {0, 0};
-    t.status = {IkStatus::kConverged, IkStatus::kConverged};
-    return t;
-  };
-  const Motion motion(still(left), still(right), Interpolation::kLinear);
+  const Motion motion(StillTrack(left), StillTrack(right), Interpolation::kLinear);
   const std::vector<scores::Note> notes = {MakeNote(60, 0.5, 1.0, 1)};
   const MotionMetrics m = ComputeMotionMetrics(motion, notes, left, right, DefaultKeyboard());
   EXPECT_EQ(m.frames, 121);
@@ -374,6 +376,34 @@ TEST(MotionMetricsTest, ArmsAtRestPlayNothing) {
   EXPECT_NEAR(m.peak_fingertip_speed_mps, 0.0, 1e-9);
   EXPECT_NEAR(m.mean_squared_jerk, 0.0, 1e-9);
   EXPECT_NEAR(m.mean_prior_energy, 0.0, 1e-12);  // E(q_b) = 0, Eq. (7)
+  EXPECT_NEAR(m.peak_arm_speed_rad_s, 0.0, 1e-9);
+  EXPECT_EQ(m.arm_snaps, 0);
+}
+
+// The right elbow turns 0.3 rad over 1 s, then 0.4 rad within 2 ms: at 60 fps the slow turn is
+// 0.3 rad/s, the jump 0.4 rad in the one frame step that holds it (24 rad/s), a snap; the wrist's
+// 0.5 rad over the first second is 0.5 rad/s. Only the arm joints count: the fingers' 2 rad in
+// the same 2 ms are not a snap.
+TEST(MotionMetricsTest, ArmSpeedIsTheFastestArmJointAndCountsSnaps) {
+  const ArmModel left(ArmModelOptions{}, Side::kLeft), right(ArmModelOptions{}, Side::kRight);
+  ArmTrack moving;
+  JointVector q0 = right.q_b(), q1 = q0, q2 = q0;
+  q1[kElbowFlexion] += 0.3;
+  q1[kWristFlexion] -= 0.5;
+  q2 = q1;
+  q2[kElbowFlexion] += 0.4;
+  q2[FingerFirstJoint(3) + 2] += 2.0;  // the middle finger's PIP
+  moving.time_s = {0.0, 1.0, 1.002, 2.0};
+  moving.q = {q0, q1, q2, q2};
+  moving.residual_m = {0, 0, 0, 0};
+  moving.status = std::vector<IkStatus>(4, IkStatus::kConverged);
+  const Motion motion(StillTrack(left), moving, Interpolation::kLinear);
+  const MotionMetrics m = ComputeMotionMetrics(motion, {}, left, right, DefaultKeyboard());
+  EXPECT_NEAR(m.peak_arm_speed_rad_s, 0.4 * 60, 1e-6);
+  EXPECT_EQ(m.arm_snaps, 1);
+  MetricsOptions slow;
+  slow.arm_snap_rad_s = 0.4;  // the wrist's 60 steps at 0.5 rad/s count too, not the elbow's 0.3
+  EXPECT_EQ(ComputeMotionMetrics(motion, {}, left, right, DefaultKeyboard(), slow).arm_snaps, 61);
 }
 
 }  // namespace
