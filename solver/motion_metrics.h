@@ -31,8 +31,9 @@ struct MetricsOptions {
   double bottom_fraction = 0.995;
   double onset_search_s = 0.15;
   // An arm joint (shoulder to wrist) turning faster than this between two frames is a snap,
-  // rad/s: 15 rad/s is about twice the fastest wrist and elbow motion of playing, and a jump
-  // between two arm configurations (the solver's, within a few milliseconds) is far above it.
+  // rad/s. 15 rad/s (860°/s, 14° a frame at 60 fps) is our estimate [M] of a bound well above a
+  // pianist's wrist and elbow motion; a jump between two arm configurations within a few
+  // milliseconds (the solver's) is far above it.
   double arm_snap_rad_s = 15.0;
 };
 
