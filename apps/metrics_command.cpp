@@ -17,7 +17,8 @@ struct MetricsFlags {
   bool json = false;
 };
 
-void PrintText(const LoadedMotion& l, const solver::MotionMetrics& m) {
+void PrintText(const LoadedMotion& l, const solver::MotionMetrics& m,
+               const solver::MetricsOptions& options) {
   const MotionConfig& c = l.config;
   std::printf("%s: method %s, key frames %s, %s, %.0f fps, %d frames\n", c.score.c_str(),
               c.method.c_str(), c.keyframes.c_str(), c.interp.c_str(), c.fps, m.frames);
@@ -33,7 +34,7 @@ void PrintText(const LoadedMotion& l, const solver::MotionMetrics& m) {
   std::printf("fingertips: peak speed %.3f m/s, mean squared jerk %.4g (m/s^3)^2\n",
               m.peak_fingertip_speed_mps, m.mean_squared_jerk);
   std::printf("arm joints: peak speed %.2f rad/s, %ld snaps (faster than %.0f rad/s)\n",
-              m.peak_arm_speed_rad_s, m.arm_snaps, solver::MetricsOptions{}.arm_snap_rad_s);
+              m.peak_arm_speed_rad_s, m.arm_snaps, options.arm_snap_rad_s);
   std::printf("key poses: %d, %d unreachable, IK residual mean %.4f mm max %.4f mm\n", m.key_poses,
               m.unreachable_poses, 1e3 * m.mean_ik_residual_m, 1e3 * m.max_ik_residual_m);
   std::printf("warnings: %zu\n", l.warnings.size());
@@ -70,7 +71,7 @@ void AddMetricsCommand(CLI::App& app) {
                      {"fps", loaded.config.fps}};
       std::cout << j.dump(2) << '\n';
     } else {
-      PrintText(loaded, m);
+      PrintText(loaded, m, options);
     }
   });
 }

@@ -387,10 +387,11 @@ TEST(MotionMetricsTest, ArmsAtRestPlayNothing) {
 TEST(MotionMetricsTest, ArmSpeedIsTheFastestArmJointAndCountsSnaps) {
   const ArmModel left(ArmModelOptions{}, Side::kLeft), right(ArmModelOptions{}, Side::kRight);
   ArmTrack moving;
-  JointVector q0 = right.q_b(), q1 = q0, q2 = q0;
+  const JointVector q0 = right.q_b();
+  JointVector q1 = q0;
   q1[kElbowFlexion] += 0.3;
   q1[kWristFlexion] -= 0.5;
-  q2 = q1;
+  JointVector q2 = q1;
   q2[kElbowFlexion] += 0.4;
   q2[FingerFirstJoint(3) + 2] += 2.0;  // the middle finger's PIP
   moving.time_s = {0.0, 1.0, 1.002, 2.0};
