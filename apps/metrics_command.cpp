@@ -33,8 +33,11 @@ void PrintText(const LoadedMotion& l, const solver::MotionMetrics& m,
   std::printf("prior energy E(q): mean %.3f max %.3f\n", m.mean_prior_energy, m.max_prior_energy);
   std::printf("fingertips: peak speed %.3f m/s, mean squared jerk %.4g (m/s^3)^2\n",
               m.peak_fingertip_speed_mps, m.mean_squared_jerk);
-  std::printf("arm joints: peak speed %.2f rad/s, %ld snaps (faster than %.0f rad/s)\n",
-              m.peak_arm_speed_rad_s, m.arm_snaps, options.arm_snap_rad_s);
+  std::printf("arm joints: peak speed %.2f rad/s", m.peak_arm_speed_rad_s);
+  if (m.peak_arm_joint >= 0)
+    std::printf(" (%s %s at %.3f s)", m.peak_arm_side == solver::Side::kLeft ? "left" : "right",
+                std::string(solver::kJointNames[m.peak_arm_joint]).c_str(), m.peak_arm_time_s);
+  std::printf(", %ld snaps (faster than %.0f rad/s)\n", m.arm_snaps, options.arm_snap_rad_s);
   std::printf("key poses: %d, %d unreachable, IK residual mean %.4f mm max %.4f mm\n", m.key_poses,
               m.unreachable_poses, 1e3 * m.mean_ik_residual_m, 1e3 * m.max_ik_residual_m);
   std::printf("warnings: %zu\n", l.warnings.size());

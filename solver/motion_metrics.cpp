@@ -145,9 +145,15 @@ MotionMetrics ComputeMotionMetrics(const Motion& motion, const std::vector<score
       const ArmModel& model = s == 0 ? left : right;
       const JointVector q = motion.Sample(model.side(), t);
       if (k > 0) {
+        int joint = 0;
         const double speed =
-            (q - previous_q[s]).head<kWristDeviation + 1>().cwiseAbs().maxCoeff() * o.fps;
-        m.peak_arm_speed_rad_s = std::max(m.peak_arm_speed_rad_s, speed);
+            (q - previous_q[s]).head<kWristDeviation + 1>().cwiseAbs().maxCoeff(&joint) * o.fps;
+        if (speed > m.peak_arm_speed_rad_s) {
+          m.peak_arm_speed_rad_s = speed;
+          m.peak_arm_side = model.side();
+          m.peak_arm_joint = joint;
+          m.peak_arm_time_s = t;
+        }
         m.arm_snaps += speed > o.arm_snap_rad_s;
       }
       previous_q[s] = q;

@@ -66,6 +66,11 @@ struct MotionMetrics {
   // and the frame-to-frame steps (per arm) with one faster than MetricsOptions::arm_snap_rad_s.
   double peak_arm_speed_rad_s = 0;
   long arm_snaps = 0;
+  // Where the fastest step is: its arm, its joint (kJointNames; −1 for a motion of one frame)
+  // and the time it ends at, s: the key poses around that time are where a snap comes from.
+  Side peak_arm_side = Side::kLeft;
+  int peak_arm_joint = -1;
+  double peak_arm_time_s = 0;
   // Key poses (both arms).
   int key_poses = 0, unreachable_poses = 0;
   double mean_ik_residual_m = 0, max_ik_residual_m = 0;

@@ -71,6 +71,15 @@ TEST(MotionMetricsCommandTest, FileMetricsEqualTheInMemoryOnes) {
   EXPECT_DOUBLE_EQ(file.at("mean_abs_onset_error_s").get<double>(), m.mean_abs_onset_error_s);
   EXPECT_DOUBLE_EQ(file.at("mean_prior_energy").get<double>(), m.mean_prior_energy);
   EXPECT_DOUBLE_EQ(file.at("max_ik_residual_m").get<double>(), m.max_ik_residual_m);
+  EXPECT_DOUBLE_EQ(file.at("peak_arm_speed_rad_s").get<double>(), m.peak_arm_speed_rad_s);
+  EXPECT_EQ(file.at("arm_snaps").get<long>(), m.arm_snaps);
+  // Where the fastest arm step is: a joint of one arm, named, at a time of the motion.
+  ASSERT_GE(m.peak_arm_joint, 0);
+  EXPECT_EQ(file.at("peak_arm_side").get<std::string>(),
+            m.peak_arm_side == solver::Side::kLeft ? "left" : "right");
+  EXPECT_EQ(file.at("peak_arm_joint").get<std::string>(),
+            std::string(solver::kJointNames[m.peak_arm_joint]));
+  EXPECT_DOUBLE_EQ(file.at("peak_arm_time_s").get<double>(), m.peak_arm_time_s);
   EXPECT_DOUBLE_EQ(file.at("config").at("fps").get<double>(), 50.0);
   // 50 fps over the motion's span, not 60.
   EXPECT_EQ(m.frames,

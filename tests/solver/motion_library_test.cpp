@@ -59,10 +59,14 @@ TEST_P(LibraryMotionTest, PlaysTheNotes) {
                                     c.pre_keying, c.hand_clearance);
   std::printf(
       "%s %s%c: F1 %.4f (P %.4f R %.4f) onset max %.3f ms missed %d false %ld "
-      "limits %ld E mean %.2f unreachable %d/%d arm peak %.1f rad/s snaps %ld\n",
+      "limits %ld E mean %.2f unreachable %d/%d arm peak %.1f rad/s (%s %s at %.3f s) snaps "
+      "%ld\n",
       c.score, ToString(c.method).c_str(), c.pre_keying ? 'b' : 'a', m.f1, m.precision, m.recall,
       1e3 * m.max_abs_onset_error_s, m.missed_notes, m.false_presses, m.limit_violations,
-      m.mean_prior_energy, m.unreachable_poses, m.key_poses, m.peak_arm_speed_rad_s, m.arm_snaps);
+      m.mean_prior_energy, m.unreachable_poses, m.key_poses, m.peak_arm_speed_rad_s,
+      m.peak_arm_side == Side::kLeft ? "left" : "right",
+      m.peak_arm_joint < 0 ? "none" : std::string(kJointNames[m.peak_arm_joint]).c_str(),
+      m.peak_arm_time_s, m.arm_snaps);
   // The bounds on every pattern: F1 ≥ 0.99 (0.995 reached), no false presses, no limit
   // violations, every onset within 1 ms. Once broken: a free finger swept through G#4 between
   // two in-between poses 2.7 ms apart (Für Elise, C a; KeyPoseOptions::min_interval_s), and

@@ -402,6 +402,10 @@ TEST(MotionMetricsTest, ArmSpeedIsTheFastestArmJointAndCountsSnaps) {
   const MotionMetrics m = ComputeMotionMetrics(motion, {}, left, right, DefaultKeyboard());
   EXPECT_NEAR(m.peak_arm_speed_rad_s, 0.4 * 60, 1e-6);
   EXPECT_EQ(m.arm_snaps, 1);
+  // The step that holds the jump: from the frame at 1.0 s to the next (61 · 1/60 s).
+  EXPECT_EQ(m.peak_arm_side, Side::kRight);
+  EXPECT_EQ(m.peak_arm_joint, kElbowFlexion);
+  EXPECT_NEAR(m.peak_arm_time_s, 61.0 / 60, 1e-9);
   MetricsOptions slow;
   slow.arm_snap_rad_s = 0.4;  // the wrist's 60 steps at 0.5 rad/s count too, not the elbow's 0.3
   EXPECT_EQ(ComputeMotionMetrics(motion, {}, left, right, DefaultKeyboard(), slow).arm_snaps, 61);
