@@ -124,13 +124,30 @@ std::array<int, kNumFingers> PoseSolver::FreeDropped(KeyFrame* frame) const {
 KeyPose PoseSolver::Solve(const KeyFrame& frame, const JointVector& q0) {
   drop_ = kKeepAll;
   KeyPose pose = Solve(frame, q0, kKeepAll);
-  if (pose.status == IkStatus::kConverged) return pose;
-  bool holds = false, pre = false, released = false;
+  bool holds = false, pre = false, released = false, strikes = false;
   for (const FingerTarget& f : frame.fingers) {
     holds |= f.role == FingerRole::kHolding;
     pre |= f.role == FingerRole::kPreKeying;
     released |= f.role == FingerRole::kReleased;
+    strikes |= f.role == FingerRole::kKeying || f.role == FingerRole::kPreKeying;
   }
+  // A hand only lifting a finger keeps its arm where it can (KeyPoseOptions::
+  // lift_max_arm_change_rad).
+  const auto arm_change = [&](const KeyPose& p) {
+    return (p.q - q0).head<kWristDeviation + 1>().cwiseAbs().maxCoeff();
+  };
+  if (pose.status == IkStatus::kConverged && released && !strikes && !in_between_ &&
+      (options_.hand_clearance || options_.finger_shape) && options_.lift_max_arm_change_rad > 0 &&
+      arm_change(pose) > options_.lift_max_arm_change_rad) {
+    least_change_ = true;
+    KeyPose kept = Solve(frame, q0, kKeepAll);
+    least_change_ = false;
+    kept.iterations += pose.iterations;
+    if (kept.status == IkStatus::kConverged && arm_change(kept) < arm_change(pose) &&
+        kept.clearance_depth_m <= pose.clearance_depth_m + options_.clearance.margin_m)
+      return kept;
+  }
+  if (pose.status == IkStatus::kConverged) return pose;
   // A finger that has let its key go need not wait over it: free (and kept clear of the keys),
   // it does not stop the hand from moving on.
   if (released) {
@@ -250,14 +267,16 @@ KeyPose PoseSolver::Solve(const KeyFrame& frame, const JointVector& q0, Drop dro
 
 IkResult PoseSolver::Ik(const KeyPoseTargets& targets, const JointVector& q0, bool restart) {
   IkOptions ik = options_.ik;
-  if (in_between_) {
+  if (in_between_ || least_change_) {
     // An in-between frame corrects the interpolated pose it starts from as little as it can
     // (the least-norm steps of A, or of B's weighted norm for B and D): the prior's pull toward
-    // q_b would snap it to whichever arm configuration the prior favours, a jump in time.
+    // q_b would snap it to whichever arm configuration the prior favours, a jump in time. So
+    // does a key frame that only lifts fingers, solved again from the pose before it.
     if (ik.method == IkMethod::kPrior) ik.method = IkMethod::kSimple;
     if (ik.method == IkMethod::kWeightedPrior) ik.method = IkMethod::kWeighted;
-    ik.step_tolerance_rad = std::max(ik.step_tolerance_rad, options_.in_between_step_tolerance_rad);
   }
+  if (in_between_)
+    ik.step_tolerance_rad = std::max(ik.step_tolerance_rad, options_.in_between_step_tolerance_rad);
   IkResult result = SolveKeyPose(model_, targets, q0, ik, &ws_);
   // Newton from the previous pose can stall in a corner of the joint box (a joint on its limit
   // holding the arm in a worse configuration) short of a pose that is in reach; the rest pose

@@ -56,6 +56,18 @@ struct KeyPoseOptions {
   // strike_s before its onset (a pianist's key descent takes 10–30 ms): where the interpolated
   // pad enters it earlier, an in-between frame is inserted, with that finger kept clear above.
   double strike_s = 0.020;
+  // A key frame that only lifts fingers (one released, none striking or approaching a key)
+  // whose solution turns an arm joint (shoulder to wrist) more than this from the pose before
+  // it is solved again like an in-between frame, by the least change from that pose and without
+  // the prior's pull, and that pose kept where it reaches its targets with the smaller turn and
+  // leaves the hand no deeper in the keys (by clearance.margin_m). The prior then relaxes the arm
+  // over the interval to the next key frame instead of within the lift. Für Elise's left hand
+  // took its index off E3 while its thumb held A3 with the wrist flexed 27° further by the
+  // shape's floors, and let A3 go 0.2 s later with the wrist straightening 53° in 30 ms, 14
+  // times (C b, clearance, 60 fps: 46 arm snaps, 33 rad/s peak → 17, 19 rad/s; K. 545 75 → 72,
+  // the scale 9 → 7, the chords and the thumb-under study unchanged). Only with hand_clearance
+  // or finger_shape (without them the paper's method is left alone); 0 turns it off.
+  double lift_max_arm_change_rad = 0.35;
   // In-between frames only guard the path: their iterations stop at this step, rad
   // (IkOptions::step_tolerance_rad for the key frames themselves).
   double in_between_step_tolerance_rad = 1e-3;

@@ -103,6 +103,9 @@ class PoseSolver {
   IkWorkspace ws_;
   ArmData data_;
   bool in_between_ = false;  // solving an in-between frame
+  // Solving a key frame that only lifts fingers by the least change, like an in-between frame
+  // (KeyPoseOptions::lift_max_arm_change_rad).
+  bool least_change_ = false;
   // The in-between frame being solved keeps the hand's shape (KeyPoseOptions::
   // finger_shape_in_between; Refine turns it off for a frame the shape would swing the arm in).
   bool shape_in_between_ = true;

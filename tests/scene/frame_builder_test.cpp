@@ -599,15 +599,18 @@ TEST_P(FrameBuilderTest, PadsTrackTheModelAndKeysOnlyMoveWhenPlayed) {
   // point): Für Elise 102 → 59 (vertex-frames 2156 → 1266, the hands 78 → 73), K. 545 92 → 76
   // (free fingers 66 → 52, 4.9 → 3.2 mm), the chords 481 → 479 but deeper (10.2 → 15.6 mm,
   // frames 10 mm deep or more 33 → 68), the scale 3 → 7, the thumb-under study 21 → 16 (3.9 →
-  // 4.9 mm).
+  // 4.9 mm). A key frame that only lifts fingers solved again by the least change where the
+  // prior would turn the arm (KeyPoseOptions::lift_max_arm_change_rad; the left wrist's flicks
+  // in Für Elise): Für Elise 59 → 56 (free fingers 6 → 2, 5.0 → 4.1 mm; the hands inside each
+  // other 73 → 76), K. 545 76 → 78 (free fingers 52 → 53, 3.2 → 3.6 mm), the others unchanged.
   // The bounds below are what is reached, to keep it from getting worse. K. 545's frames are not
   // stable under noise: both shoulders moved along x by 1 nm gave 88 and 104 frames (free fingers
   // 64 and 66), by 1 µm 96, and the capsules' key floors computed in a form equal up to rounding
   // (about 1e-16) 91; the other four moved by at most one frame. A K. 545 failure after a change
   // that is not meant to touch it may be that noise: judge such a change on the other scores.
   const std::map<std::string, ContactBound> bounds = {
-      {"fur_elise", {59, 9.9, 6, 5.1, 73}},           // of 1260 frames
-      {"k545_opening", {76, 18.9, 52, 3.2, 6}},       // of 660
+      {"fur_elise", {56, 9.9, 2, 4.2, 76}},           // of 1260 frames
+      {"k545_opening", {78, 18.9, 53, 3.6, 6}},       // of 660
       {"chord_progression", {479, 15.6, 0, 0.0, 0}},  // of 499
       {"c_major_scale", {7, 6.3, 2, 3.8, 0}},         // of 347
       {"thumb_under", {16, 4.9, 13, 4.9, 0}},         // of 379

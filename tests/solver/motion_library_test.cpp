@@ -22,6 +22,8 @@ struct PatternCase {
   IkMethod method;
   bool pre_keying;
   bool hand_clearance = false;  // KeyPoseOptions::hand_clearance
+  // At most this many arm snaps (MotionMetrics::arm_snaps at 60 fps; −1: no bound).
+  long max_arm_snaps = -1;
 };
 
 // The score's notes, fingered where the score is silent, played by both arms with the method and
@@ -82,6 +84,9 @@ TEST_P(LibraryMotionTest, PlaysTheNotes) {
     EXPECT_LT(std::abs(n.error_s), 1e-3) << "pitch " << n.pitch << " at " << n.onset_s << " s";
   EXPECT_LT(m.max_abs_onset_error_s, 1e-3);
   EXPECT_TRUE(std::isfinite(m.mean_squared_jerk) && std::isfinite(m.max_prior_energy));
+  if (c.max_arm_snaps >= 0) {
+    EXPECT_LE(m.arm_snaps, c.max_arm_snaps);
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(
@@ -118,13 +123,15 @@ INSTANTIATE_TEST_SUITE_P(
                       PatternCase{"thumb_under.musicxml", IkMethod::kPrior, true},
                       PatternCase{"thumb_under.musicxml", IkMethod::kWeightedPrior, false},
                       PatternCase{"thumb_under.musicxml", IkMethod::kWeightedPrior, true},
-                      // The free fingers' clearance (method C, as the scene renders it).
-                      PatternCase{"fur_elise.musicxml", IkMethod::kPrior, false, true},
-                      PatternCase{"fur_elise.musicxml", IkMethod::kPrior, true, true},
-                      PatternCase{"k545_opening.musicxml", IkMethod::kPrior, false, true},
-                      PatternCase{"k545_opening.musicxml", IkMethod::kPrior, true, true},
-                      PatternCase{"chord_progression.musicxml", IkMethod::kPrior, true, true},
-                      PatternCase{"thumb_under.musicxml", IkMethod::kPrior, true, true}),
+                      // The free fingers' clearance (method C, as the scene renders it), with
+                      // the arm snaps reached, to keep them from getting worse (Für Elise C b
+                      // 46 → 17 with KeyPoseOptions::lift_max_arm_change_rad).
+                      PatternCase{"fur_elise.musicxml", IkMethod::kPrior, false, true, 15},
+                      PatternCase{"fur_elise.musicxml", IkMethod::kPrior, true, true, 17},
+                      PatternCase{"k545_opening.musicxml", IkMethod::kPrior, false, true, 31},
+                      PatternCase{"k545_opening.musicxml", IkMethod::kPrior, true, true, 72},
+                      PatternCase{"chord_progression.musicxml", IkMethod::kPrior, true, true, 11},
+                      PatternCase{"thumb_under.musicxml", IkMethod::kPrior, true, true, 8}),
     PatternName);
 
 // The full corpus Für Elise and K. 545 first movement (automatic fingering), the eight
