@@ -133,17 +133,14 @@ KeyPose PoseSolver::Solve(const KeyFrame& frame, const JointVector& q0) {
   }
   // A hand only lifting a finger keeps its arm where it can (KeyPoseOptions::
   // lift_max_arm_change_rad).
-  const auto arm_change = [&](const KeyPose& p) {
-    return (p.q - q0).head<kWristDeviation + 1>().cwiseAbs().maxCoeff();
-  };
   if (pose.status == IkStatus::kConverged && released && !strikes && !in_between_ &&
       (options_.hand_clearance || options_.finger_shape) && options_.lift_max_arm_change_rad > 0 &&
-      arm_change(pose) > options_.lift_max_arm_change_rad) {
+      ArmChange(pose.q, q0) > options_.lift_max_arm_change_rad) {
     least_change_ = true;
     KeyPose kept = Solve(frame, q0, kKeepAll);
     least_change_ = false;
     kept.iterations += pose.iterations;
-    if (kept.status == IkStatus::kConverged && arm_change(kept) < arm_change(pose) &&
+    if (kept.status == IkStatus::kConverged && ArmChange(kept.q, q0) < ArmChange(pose.q, q0) &&
         kept.clearance_depth_m <= pose.clearance_depth_m + options_.clearance.margin_m)
       return kept;
   }
@@ -177,6 +174,10 @@ KeyPose PoseSolver::Solve(const KeyFrame& frame, const JointVector& q0) {
   if (let_go.status != IkStatus::kConverged && let_go.residual_m >= pose.residual_m) return pose;
   drop_ = drop;
   return let_go;
+}
+
+double PoseSolver::ArmChange(const JointVector& q, const JointVector& q0) {
+  return (q - q0).head<kWristDeviation + 1>().cwiseAbs().maxCoeff();
 }
 
 bool PoseSolver::Dropped(Drop drop, FingerRole role) {
@@ -524,9 +525,7 @@ void PoseSolver::Refine(const KeyFrame& fa, const KeyPose& a, const KeyFrame& fb
   // The shape's floors may swing the arm about the held pads into another configuration, and
   // the next in-between frame back (KeyPoseOptions::finger_shape_in_between_arm_rad): such a
   // frame is solved again without the shape and the smaller swing kept.
-  const auto swing = [&](const JointVector& q) {
-    return (q - q_mid).head<kWristDeviation + 1>().cwiseAbs().maxCoeff();
-  };
+  const auto swing = [&](const JointVector& q) { return ArmChange(q, q_mid); };
   if (options_.finger_shape && options_.finger_shape_in_between &&
       swing(pose.q) > options_.finger_shape_in_between_arm_rad) {
     shape_in_between_ = false;

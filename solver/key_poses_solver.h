@@ -73,6 +73,8 @@ class PoseSolver {
                JointVector* q, KeyPose* pose);
   // Whether `drop` lets a finger of this role go.
   static bool Dropped(Drop drop, FingerRole role);
+  // The largest turn of an arm joint (shoulder to wrist) from q0 to q, rad.
+  static double ArmChange(const JointVector& q, const JointVector& q0);
   // Frees the fingers the last Solve(frame, q0) let go in `frame`, so that the in-between frames
   // next to it do not bring them back; returns, per finger, the note whose held key it let go
   // (or −1).

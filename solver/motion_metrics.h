@@ -66,7 +66,7 @@ struct MotionMetrics {
   // and the frame-to-frame steps (per arm) with one faster than MetricsOptions::arm_snap_rad_s.
   double peak_arm_speed_rad_s = 0;
   long arm_snaps = 0;
-  // Where the fastest step is: its arm, its joint (kJointNames; −1 for a motion of one frame)
+  // Where the fastest step is: its arm, its joint (kJointNames; −1 when no arm joint moves)
   // and the time it ends at, s: the key poses around that time are where a snap comes from.
   Side peak_arm_side = Side::kLeft;
   int peak_arm_joint = -1;
