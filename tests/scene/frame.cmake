@@ -1,5 +1,14 @@
 # The per-frame scene over the bundled excerpts, its golden frames and its benchmark.
-ph_add_test(scene_frame_test frame_builder_test.cpp LIBS ph_scene LABELS slow)
+# The bundled scores' motions and their skin in unplayed keys: the test bounds it, and
+# scene_contact_noise (a tool, not a test) measures how far it moves with the shoulders moved
+# by a nanometre.
+add_library(ph_scene_library_contact STATIC library_contact.cpp)
+target_link_libraries(ph_scene_library_contact PUBLIC ph_scene ph_test_util)
+ph_target_defaults(ph_scene_library_contact)
+ph_add_test(scene_frame_test frame_builder_test.cpp LIBS ph_scene_library_contact LABELS slow)
+add_executable(scene_contact_noise contact_noise.cpp)
+target_link_libraries(scene_contact_noise PRIVATE ph_scene_library_contact)
+ph_target_defaults(scene_contact_noise)
 add_executable(scene_frame_still frame_still.cpp)
 target_link_libraries(scene_frame_still PRIVATE ph_config)
 ph_target_defaults(scene_frame_still)

@@ -8,63 +8,26 @@
 #include <cmath>
 #include <cstdlib>
 #include <map>
-#include <memory>
 #include <set>
 #include <string>
 #include <tuple>
 #include <vector>
 
 #include "scene/skeleton.h"
-#include "scores/reader.h"
-#include "solver/fingering.h"
 #include "solver/hand_clearance.h"
 #include "solver/motion_builder.h"
-#include "tests/test_util.h"
+#include "tests/scene/library_contact.h"
 
 namespace ph::scene {
 namespace {
 
 constexpr double kFps = 30;
 
-struct Piece {
-  scores::Performance performance;
-  std::unique_ptr<solver::ArmModel> left_model, right_model;
-  std::unique_ptr<solver::BuiltMotion> built;
-  const solver::ArmModel& left() const { return *left_model; }
-  const solver::ArmModel& right() const { return *right_model; }
-  // Per arm, the times of the planned key frames (and the lead-in rest frame): every other
-  // pose of the motion is an in-between one (key_poses.h).
-  std::array<std::set<double>, 2> key_times;
-};
-
-std::unique_ptr<Piece> LoadPiece(const std::string& name) {
-  auto piece = std::make_unique<Piece>();
-  piece->performance = scores::ReadPerformance(
-      (ph::testing::SourceDir() / "scores/library" / (name + ".musicxml")).string());
-  solver::AssignFingering(piece->performance);
-  // The shoulders placed for the piece, as `pianohands motion` and `render` place them.
-  const solver::Keyboard& keyboard = solver::DefaultKeyboard();
-  for (solver::Side side : {solver::Side::kLeft, solver::Side::kRight}) {
-    auto model = std::make_unique<solver::ArmModel>(
-        solver::PlacedArmOptions({}, side, piece->performance.notes, keyboard), side);
-    (side == solver::Side::kLeft ? piece->left_model : piece->right_model) = std::move(model);
-  }
-  solver::MotionOptions options;
-  options.key_poses.ik.method = solver::IkMethod::kPrior;
-  options.key_poses.hand_clearance = true;
-  options.key_poses.finger_shape = true;
-  piece->built = std::make_unique<solver::BuiltMotion>(
-      solver::BuildMotion(piece->performance, piece->left(), piece->right(), keyboard, options));
-  for (int s = 0; s < 2; ++s) {
-    const scores::Hand hand = s == 0 ? scores::Hand::kLeft : scores::Hand::kRight;
-    for (const solver::KeyFrame& f :
-         solver::PlanKeyFrames(piece->performance, hand, keyboard, options.key_frames))
-      piece->key_times[s].insert(f.time_s);
-    if (!piece->built->frames[s].empty())
-      piece->key_times[s].insert(piece->built->frames[s].front().time_s);
-  }
-  return piece;
-}
+using test_library::BeingPlayed;
+using test_library::DigitOfBone;
+using test_library::FingerFree;
+using test_library::LoadPiece;
+using test_library::Piece;
 
 Eigen::Vector3d ToEigen(const raytrace::Vec3& v) {
   return {v.x, v.y, v.z};
@@ -104,14 +67,6 @@ std::vector<uint32_t> DistalTriangles(const BodyMesh& skin, int finger) {
     if (all) tris.push_back(static_cast<uint32_t>(t));
   }
   return tris;
-}
-
-// True when a note of `pitch` is held, or about to be struck or just released, at t.
-bool BeingPlayed(const scores::Performance& p, int pitch, double t) {
-  for (const scores::Note& n : p.notes) {
-    if (n.pitch == pitch && t >= n.onset_s - 0.15 && t <= n.release_s + 0.1) return true;
-  }
-  return false;
 }
 
 // The solver keeps its clearance capsules (solver/hand_clearance.h) out of the keys a hand does
@@ -213,22 +168,6 @@ TEST(ClearanceCapsules, HoldTheRestSkin) {
   std::printf("%d hand vertices checked, worst %.3f mm outside\n", checked, 1e3 * worst);
   EXPECT_GT(checked, static_cast<int>(meshes.skin.positions.size() / 2));
   EXPECT_LE(worst, 0.0);
-}
-
-// The digit 1..5 a bone belongs to (thumb CMC..IP, then four joints a finger), or 0 (the arm
-// and palm).
-int DigitOfBone(int bone) {
-  if (bone < solver::FingerFirstJoint(1) || bone >= solver::kNumJoints) return 0;
-  return bone < solver::FingerFirstJoint(2) ? 1 : 2 + (bone - solver::FingerFirstJoint(2)) / 4;
-}
-
-// True when `finger` of `hand` plays no note around t (the window of BeingPlayed).
-bool FingerFree(const scores::Performance& p, scores::Hand hand, int finger, double t) {
-  for (const scores::Note& n : p.notes) {
-    if (n.hand == hand && n.finger == finger && t >= n.onset_s - 0.15 && t <= n.release_s + 0.1)
-      return false;
-  }
-  return true;
 }
 
 // Per piece, what the skin inside unplayed keys is held to (measured; see the report of the
@@ -403,44 +342,39 @@ TEST_P(FrameBuilderTest, PadsTrackTheModelAndKeysOnlyMoveWhenPlayed) {
       // Skin more than 0.5 mm inside a key that no note is playing.
       const std::vector<uint8_t>& bones = builder.meshes(side).skin.bone_hint;
       for (size_t i = 0; i < arm.skin_positions.size(); ++i) {
-        const raytrace::Vec3& v = arm.skin_positions[i];
-        if (v.y > keyboard.options().black_height_m || v.z > 0.0005 || v.z < -0.16) continue;
-        for (const solver::Key& key : keyboard.keys()) {
-          if (v.x < key.front_x_min - 0.001 || v.x > key.front_x_max + 0.001) continue;
-          if (!key.ContainsTop(v.x, v.z)) continue;
-          const double top = key.top_y - builder.key_depressions()[key.pitch - 21] * key.dip_m;
-          if (v.y < top - 0.0005 && v.y > key.bottom_y &&
-              !BeingPlayed(piece->performance, key.pitch, t)) {
-            if (1e3 * (top - v.y) > frame_mm) {
-              frame_mm = 1e3 * (top - v.y);
-              frame_bone = bones[i];
-              frame_side = s;
-            }
-            frames_with_contact.insert(frames);
-            ++vertices_in_keys;
-            const int digit = DigitOfBone(bones[i]);
-            const scores::Hand hand = s == 0 ? scores::Hand::kLeft : scores::Hand::kRight;
-            const int own = digit > 0 ? PitchOfFinger(piece->performance, hand, digit, t) : -1;
-            const int cause = digit == 0 ? 4 : (digit == 1 ? 2 : 0) + (own < 0 ? 1 : 0);
-            int relation = 3;
-            if (own >= 0 && key.black && !solver::IsBlackPitch(own) &&
-                std::abs(key.pitch - own) == 1)
-              relation = 0;
-            else if (own >= 0 && !key.black && std::abs(key.pitch - own) <= 2)
-              relation = 1;
-            else if (own >= 0 && key.black && solver::IsBlackPitch(own) &&
-                     std::abs(key.pitch - own) <= 3)
-              relation = 2;
-            breakdown.Add(frames, cause, relation, 1e3 * (top - v.y));
-            if (digit > 0 && FingerFree(piece->performance, hand, digit, t)) {
-              frames_with_free_contact.insert(frames);
-              if (1e3 * (top - v.y) > free_deepest_mm) {
-                free_deepest_mm = 1e3 * (top - v.y);
-                free_deepest_frame = frames;
-                free_deepest_side = s;
-                free_deepest_digit = digit;
-              }
-            }
+        const solver::Key* in = nullptr;
+        const double mm = 1e3 * test_library::DepthInUnplayedKey(arm.skin_positions[i], keyboard,
+                                                                 builder.key_depressions(),
+                                                                 piece->performance, t, &in);
+        if (in == nullptr) continue;
+        const solver::Key& key = *in;
+        if (mm > frame_mm) {
+          frame_mm = mm;
+          frame_bone = bones[i];
+          frame_side = s;
+        }
+        frames_with_contact.insert(frames);
+        ++vertices_in_keys;
+        const int digit = DigitOfBone(bones[i]);
+        const scores::Hand hand = s == 0 ? scores::Hand::kLeft : scores::Hand::kRight;
+        const int own = digit > 0 ? PitchOfFinger(piece->performance, hand, digit, t) : -1;
+        const int cause = digit == 0 ? 4 : (digit == 1 ? 2 : 0) + (own < 0 ? 1 : 0);
+        int relation = 3;
+        if (own >= 0 && key.black && !solver::IsBlackPitch(own) && std::abs(key.pitch - own) == 1)
+          relation = 0;
+        else if (own >= 0 && !key.black && std::abs(key.pitch - own) <= 2)
+          relation = 1;
+        else if (own >= 0 && key.black && solver::IsBlackPitch(own) &&
+                 std::abs(key.pitch - own) <= 3)
+          relation = 2;
+        breakdown.Add(frames, cause, relation, mm);
+        if (digit > 0 && FingerFree(piece->performance, hand, digit, t)) {
+          frames_with_free_contact.insert(frames);
+          if (mm > free_deepest_mm) {
+            free_deepest_mm = mm;
+            free_deepest_frame = frames;
+            free_deepest_side = s;
+            free_deepest_digit = digit;
           }
         }
       }
@@ -607,7 +541,11 @@ TEST_P(FrameBuilderTest, PadsTrackTheModelAndKeysOnlyMoveWhenPlayed) {
   // stable under noise: both shoulders moved along x by 1 nm gave 88 and 104 frames (free fingers
   // 64 and 66), by 1 µm 96, and the capsules' key floors computed in a form equal up to rounding
   // (about 1e-16) 91; the other four moved by at most one frame. A K. 545 failure after a change
-  // that is not meant to touch it may be that noise: judge such a change on the other scores.
+  // that is not meant to touch it may be that noise: judge such a change on the other scores,
+  // and every solver change on the mean over shoulder offsets that scene_contact_noise prints
+  // (tests/scene/contact_noise.cpp). With offsets 0, ±1 nm and ±1 µm it gives Für Elise 56–62
+  // frames (mean 58.2), K. 545 78–107 (95.0), the chords 479, the scale 6–7, the thumb-under
+  // study 16–17: the bounds are the offset 0, K. 545's the lowest of its five.
   const std::map<std::string, ContactBound> bounds = {
       {"fur_elise", {56, 9.9, 2, 4.2, 76}},           // of 1260 frames
       {"k545_opening", {78, 18.9, 53, 3.6, 6}},       // of 660
