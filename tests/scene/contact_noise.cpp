@@ -7,6 +7,7 @@
 // The key-pose solver is warm-started pose after pose, so a nanometre can send it down another
 // path: judge a solver change on the mean over the offsets, not on the offset 0 the test sees.
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <set>
