@@ -26,6 +26,7 @@ constexpr double kFps = 30;
 using test_library::BeingPlayed;
 using test_library::DigitOfBone;
 using test_library::FingerFree;
+using test_library::InPlayedWindow;
 using test_library::LoadPiece;
 using test_library::Piece;
 
@@ -187,8 +188,7 @@ int PitchOfFinger(const scores::Performance& p, scores::Hand hand, int finger, d
   int pitch = -1;
   double nearest = 1e30;
   for (const scores::Note& n : p.notes) {
-    if (n.hand != hand || n.finger != finger || t < n.onset_s - 0.15 || t > n.release_s + 0.1)
-      continue;
+    if (n.hand != hand || n.finger != finger || !InPlayedWindow(n, t)) continue;
     const double d = t < n.onset_s ? n.onset_s - t : t > n.release_s ? t - n.release_s : 0.0;
     if (d < nearest) {
       nearest = d;
@@ -326,7 +326,7 @@ TEST_P(FrameBuilderTest, PadsTrackTheModelAndKeysOnlyMoveWhenPlayed) {
         const scores::Hand hand = s == 0 ? scores::Hand::kLeft : scores::Hand::kRight;
         solver::PlayedKeys played{};
         for (const scores::Note& n : piece->performance.notes)
-          if (n.hand == hand && n.finger && t >= n.onset_s - 0.15 && t <= n.release_s + 0.1)
+          if (n.hand == hand && n.finger && InPlayedWindow(n, t))
             played[n.pitch - 21] |= static_cast<uint8_t>(1u << (*n.finger - 1));
         const solver::HandClearance& hc = s == 0 ? left_clearance : right_clearance;
         solver::ArmData data;

@@ -37,17 +37,20 @@ std::unique_ptr<Piece> LoadPiece(const std::string& name, double shoulder_offset
   return piece;
 }
 
+bool InPlayedWindow(const scores::Note& n, double t) {
+  return t >= n.onset_s - 0.15 && t <= n.release_s + 0.1;
+}
+
 bool BeingPlayed(const scores::Performance& p, int pitch, double t) {
   for (const scores::Note& n : p.notes) {
-    if (n.pitch == pitch && t >= n.onset_s - 0.15 && t <= n.release_s + 0.1) return true;
+    if (n.pitch == pitch && InPlayedWindow(n, t)) return true;
   }
   return false;
 }
 
 bool FingerFree(const scores::Performance& p, scores::Hand hand, int finger, double t) {
   for (const scores::Note& n : p.notes) {
-    if (n.hand == hand && n.finger == finger && t >= n.onset_s - 0.15 && t <= n.release_s + 0.1)
-      return false;
+    if (n.hand == hand && n.finger == finger && InPlayedWindow(n, t)) return false;
   }
   return true;
 }

@@ -33,10 +33,14 @@ struct Piece {
 // motion the program makes).
 std::unique_ptr<Piece> LoadPiece(const std::string& name, double shoulder_offset_m = 0);
 
-// True when a note of `pitch` is held, or about to be struck or just released, at t.
+// True when note n is held, or about to be struck (0.15 s) or just released (0.1 s), at t: the
+// window in which its key counts as played and its finger as playing.
+bool InPlayedWindow(const scores::Note& n, double t);
+
+// True when a note of `pitch` is in its played window at t.
 bool BeingPlayed(const scores::Performance& p, int pitch, double t);
 
-// True when `finger` of `hand` plays no note around t (the window of BeingPlayed).
+// True when `finger` of `hand` has no note in its played window at t.
 bool FingerFree(const scores::Performance& p, scores::Hand hand, int finger, double t);
 
 // The digit 1..5 a bone belongs to (thumb CMC..IP, then four joints a finger), or 0 (the arm
