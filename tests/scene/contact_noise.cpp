@@ -3,7 +3,8 @@
 // (default: the five of the test) as the test does, once per offset with both shoulders moved
 // along x by that many metres (default 0, ±1 nm, ±1 µm), and prints per run the frames (30 fps)
 // with skin more than 0.5 mm inside an unplayed key, those of fingers playing nothing, the
-// deepest, and the arm snaps (MotionMetrics at 60 fps); then per score the mean and the range.
+// deepest, the arm snaps (MotionMetrics at 60 fps) and the frames with the hands' capsules more
+// than 2 mm inside each other (and the deepest); then per score the mean and the range.
 // The key-pose solver is warm-started pose after pose, so a nanometre can send it down another
 // path: judge a solver change on the mean over the offsets, not on the offset 0 the test sees.
 #include <algorithm>
@@ -26,6 +27,8 @@ using namespace ph;
 struct Run {
   int frames = 0, free_frames = 0;
   double deepest_mm = 0;
+  int hands_frames = 0;  // the hands' capsules more than 2 mm inside each other
+  double hands_mm = 0;
   long arm_snaps = 0;
 };
 
@@ -35,6 +38,8 @@ Run Measure(const std::string& score, double offset_m) {
   const solver::Motion& motion = piece->built->motion;
   const scene::FrameBuilderOptions options;
   scene::FrameBuilder builder(motion, piece->left(), piece->right(), keyboard, options);
+  const solver::HandClearance left_clearance(piece->left(), keyboard),
+      right_clearance(piece->right(), keyboard);
   Run run;
   for (double t = motion.start_s(); t <= motion.end_s(); t += 1.0 / 30) {
     builder.Build(t);
@@ -58,6 +63,12 @@ Run Measure(const std::string& score, double offset_m) {
     }
     run.frames += any;
     run.free_frames += free;
+    const double hands_mm =
+        1e3 * scene::test_library::HandsOverlap(left_clearance, right_clearance, *piece,
+                                                builder.arm(solver::Side::kLeft).q,
+                                                builder.arm(solver::Side::kRight).q);
+    run.hands_frames += hands_mm > 2;
+    run.hands_mm = std::max(run.hands_mm, hands_mm);
   }
   run.arm_snaps = solver::ComputeMotionMetrics(motion, piece->performance.notes, piece->left(),
                                                piece->right(), keyboard)
@@ -106,8 +117,9 @@ int main(int argc, char** argv) {
         const Run& r = runs.back();
         std::printf(
             "%s %+g m: %d frames (fingers playing nothing %d), deepest %.2f mm, %ld arm "
-            "snaps\n",
-            score.c_str(), offset, r.frames, r.free_frames, r.deepest_mm, r.arm_snaps);
+            "snaps, hands inside each other %d frames (deepest %.1f mm)\n",
+            score.c_str(), offset, r.frames, r.free_frames, r.deepest_mm, r.arm_snaps,
+            r.hands_frames, r.hands_mm);
         std::fflush(stdout);
       }
       const auto stat = [&](auto field) {
@@ -122,11 +134,15 @@ int main(int argc, char** argv) {
         std::snprintf(text, sizeof text, "%.1f (%.4g–%.4g)", sum / runs.size(), lo, hi);
         return std::string(text);
       };
-      std::printf("%s mean over %zu offsets: %s frames, %s free, deepest %s mm, %s arm snaps\n",
-                  score.c_str(), runs.size(), stat([](const Run& r) { return r.frames; }).c_str(),
-                  stat([](const Run& r) { return r.free_frames; }).c_str(),
-                  stat([](const Run& r) { return r.deepest_mm; }).c_str(),
-                  stat([](const Run& r) { return static_cast<double>(r.arm_snaps); }).c_str());
+      std::printf(
+          "%s mean over %zu offsets: %s frames, %s free, deepest %s mm, %s arm snaps, hands "
+          "inside each other %s frames (deepest %s mm)\n",
+          score.c_str(), runs.size(), stat([](const Run& r) { return r.frames; }).c_str(),
+          stat([](const Run& r) { return r.free_frames; }).c_str(),
+          stat([](const Run& r) { return r.deepest_mm; }).c_str(),
+          stat([](const Run& r) { return static_cast<double>(r.arm_snaps); }).c_str(),
+          stat([](const Run& r) { return r.hands_frames; }).c_str(),
+          stat([](const Run& r) { return r.hands_mm; }).c_str());
     }
   } catch (const Error& e) {
     std::fprintf(stderr, "scene_contact_noise: %s\n", e.what());

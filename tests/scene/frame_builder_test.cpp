@@ -380,12 +380,9 @@ TEST_P(FrameBuilderTest, PadsTrackTheModelAndKeysOnlyMoveWhenPlayed) {
       }
     }
     {
-      std::array<solver::ArmData, 2> data;
-      solver::ForwardKinematics(piece->left(), builder.arm(solver::Side::kLeft).q, &data[0]);
-      solver::ForwardKinematics(piece->right(), builder.arm(solver::Side::kRight).q, &data[1]);
-      std::vector<solver::PlacedCapsule> right_capsules;
-      solver::PlaceCapsules(right_clearance.capsules(), data[1], &right_capsules);
-      const double mm = 1e3 * left_clearance.DeepestOverlap(data[0], right_capsules, 0.0);
+      const double mm = 1e3 * HandsOverlap(left_clearance, right_clearance, *piece,
+                                           builder.arm(solver::Side::kLeft).q,
+                                           builder.arm(solver::Side::kRight).q);
       hands_frames += mm > 2;
       if (mm > hands_mm) {
         hands_mm = mm;
