@@ -3,8 +3,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "core/check.h"
+#include "solver/hand_clearance.h"
+#include "solver/kinematics.h"
 
 namespace ph::solver {
 namespace {
@@ -87,7 +90,45 @@ BuiltMotion BuildMotion(const scores::Performance& performance, const ArmModel& 
   Motion motion(Track(poses[0]), Track(poses[1]), options.interpolation);
   motion.warnings = std::move(side_warnings[0]);
   motion.warnings.insert(motion.warnings.end(), side_warnings[1].begin(), side_warnings[1].end());
+  for (const HandsOverlap& o : FindHandsOverlaps(motion, left, right, keyboard)) {
+    char text[160];
+    std::snprintf(text, sizeof text,
+                  "the hands are inside each other from %.3f s to %.3f s (by up to %.0f mm at "
+                  "%.3f s)",
+                  o.first_s, o.last_s, 1e3 * o.deepest_m, o.deepest_s);
+    motion.warnings.push_back(text);
+  }
   return {std::move(motion), std::move(frames), std::move(poses)};
+}
+
+std::vector<HandsOverlap> FindHandsOverlaps(const Motion& motion, const ArmModel& left,
+                                            const ArmModel& right, const Keyboard& keyboard,
+                                            const HandsOverlapOptions& options) {
+  PH_CHECK(left.side() == Side::kLeft && right.side() == Side::kRight);
+  PH_CHECK(options.step_s > 0 && options.merge_s >= 0);
+  const HandClearance left_hand(left, keyboard);
+  const std::vector<ClearanceCapsule> right_capsules = ClearanceCapsules(right);
+  std::vector<HandsOverlap> found;
+  std::vector<PlacedCapsule> placed;
+  ArmData left_data, right_data;
+  const double start = motion.start_s(), end = motion.end_s();
+  const long samples = std::lround(std::floor((end - start) / options.step_s));
+  for (long i = 0; i <= samples; ++i) {
+    const double t = start + static_cast<double>(i) * options.step_s;
+    ForwardKinematics(left, motion.Sample(Side::kLeft, t), &left_data);
+    ForwardKinematics(right, motion.Sample(Side::kRight, t), &right_data);
+    PlaceCapsules(right_capsules, right_data, &placed);
+    const double depth = left_hand.DeepestOverlap(left_data, placed, 0.0);
+    if (!(depth > options.threshold_m)) continue;
+    if (found.empty() || t - found.back().last_s > options.merge_s) found.push_back({t, t, t, 0});
+    HandsOverlap& o = found.back();
+    o.last_s = t;
+    if (depth > o.deepest_m) {
+      o.deepest_m = depth;
+      o.deepest_s = t;
+    }
+  }
+  return found;
 }
 
 }  // namespace ph::solver

@@ -39,10 +39,33 @@ ArmModelOptions PlacedArmOptions(const ArmModelOptions& arm, Side side,
 // clearance.hands_apart the hands keep out of each other: the right is solved alone, the left
 // around it (OtherHand), and the right again around that left, so that both give way (Für
 // Elise: frames with the hands' capsules more than 2 mm inside each other 111 → 79 of 1260 at
-// 30 fps, scene_frame_test). Warnings (unplayable notes, unreachable poses) go to
-// Motion::warnings; nothing throws for an unplayable score.
+// 30 fps, scene_frame_test). Warnings (unplayable notes, unreachable poses, the hands inside
+// each other: FindHandsOverlaps) go to Motion::warnings; nothing throws for an unplayable score.
 BuiltMotion BuildMotion(const scores::Performance& performance, const ArmModel& left,
                         const ArmModel& right, const Keyboard& keyboard,
                         const MotionOptions& options);
+
+// A stretch of a motion in which the two hands are inside each other: the left hand's clearance
+// capsules (hand_clearance.h; they hold the rendered skin) overlap the right's by more than the
+// threshold at every sample from first_s to last_s (gaps shorter than the merge time bridged),
+// deepest_m at deepest_s.
+struct HandsOverlap {
+  double first_s = 0, last_s = 0;
+  double deepest_s = 0, deepest_m = 0;
+};
+
+struct HandsOverlapOptions {
+  double threshold_m = 0.005;
+  double step_s = 1.0 / 60;  // the motion sampled this often over [start_s, end_s]
+  double merge_s = 0.25;     // stretches closer than this are one
+};
+
+// The stretches of `motion` (arms `left` and `right`) with the hands inside each other, in
+// time order. BuildMotion names each in a warning: Für Elise's bridge (both hands on D#5 and
+// E5 in turn) has them 48–50 mm inside each other over 27.3–30.2 s, which the hands-apart step
+// does not undo.
+std::vector<HandsOverlap> FindHandsOverlaps(const Motion& motion, const ArmModel& left,
+                                            const ArmModel& right, const Keyboard& keyboard,
+                                            const HandsOverlapOptions& options = {});
 
 }  // namespace ph::solver

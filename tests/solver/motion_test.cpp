@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -210,6 +211,46 @@ TEST(MotionMetricsTest, OneNotePlayedExactly) {
   EXPECT_LT(m.max_abs_onset_error_s, 1e-3);
   EXPECT_EQ(m.unreachable_poses, 0);
   EXPECT_LT(m.max_ik_residual_m, IkOptions{}.tolerance_m);
+}
+
+// Both index fingers on E4 in turn, the hands not kept apart (no hand clearance): each hand
+// waits over the key while the other plays it, so the hands are inside each other, and the
+// motion says when. Two octaves apart they never meet.
+TEST(HandsOverlapTest, NamesTheStretchWhereTheHandsShareAKey) {
+  const ArmModel left(ArmModelOptions{}, Side::kLeft), right(ArmModelOptions{}, Side::kRight);
+  const Keyboard& kb = DefaultKeyboard();
+  scores::Performance shared;
+  shared.notes = {MakeNote(64, 0.5, 0.9, 2, Hand::kLeft), MakeNote(64, 1.0, 1.4, 2),
+                  MakeNote(64, 1.5, 1.9, 2, Hand::kLeft)};
+  const BuiltMotion built = BuildMotion(shared, left, right, kb, MotionOptions{});
+  const HandsOverlapOptions o;
+  const std::vector<HandsOverlap> found = FindHandsOverlaps(built.motion, left, right, kb, o);
+  ASSERT_EQ(found.size(), 1u);
+  const HandsOverlap& h = found[0];
+  EXPECT_GT(h.deepest_m, 0.01);
+  EXPECT_LE(h.first_s, h.deepest_s);
+  EXPECT_LE(h.deepest_s, h.last_s);
+  // The right hand presses E4 at 1.0–1.4 s under the waiting left.
+  EXPECT_LT(h.first_s, 1.0);
+  EXPECT_GT(h.last_s, 1.4);
+  EXPECT_GE(h.first_s, built.motion.start_s());
+  EXPECT_LE(h.last_s, built.motion.end_s());
+  const auto named = std::count_if(
+      built.motion.warnings.begin(), built.motion.warnings.end(), [](const std::string& w) {
+        return w.find("hands are inside each other") != std::string::npos;
+      });
+  EXPECT_EQ(named, 1);
+  // A threshold deeper than the deepest finds nothing.
+  HandsOverlapOptions deeper = o;
+  deeper.threshold_m = h.deepest_m + 1e-4;
+  EXPECT_TRUE(FindHandsOverlaps(built.motion, left, right, kb, deeper).empty());
+
+  scores::Performance apart;
+  apart.notes = {MakeNote(48, 0.5, 0.9, 2, Hand::kLeft), MakeNote(72, 1.0, 1.4, 2),
+                 MakeNote(48, 1.5, 1.9, 2, Hand::kLeft)};
+  const BuiltMotion far = BuildMotion(apart, left, right, kb, MotionOptions{});
+  EXPECT_TRUE(FindHandsOverlaps(far.motion, left, right, kb, o).empty());
+  EXPECT_TRUE(far.motion.warnings.empty());
 }
 
 TEST(ShoulderPlacementTest, ShiftsTowardKeysOutOfReach) {
