@@ -394,6 +394,16 @@ double HandClearance::DeepestOverlap(const ArmData& data, std::span<const Placed
   return deepest;
 }
 
+double HandClearance::HandsDepth(const JointVector& q, const HandClearance& other,
+                                 const JointVector& q_other) const {
+  ArmData data, other_data;
+  ForwardKinematics(model_, q, &data);
+  ForwardKinematics(other.model_, q_other, &other_data);
+  std::vector<PlacedCapsule> placed;
+  PlaceCapsules(other.capsules_, other_data, &placed);
+  return DeepestOverlap(data, placed, 0.0);
+}
+
 bool HandClearance::Clear(const KeyPoseTargets& targets, const PlayedKeys& played,
                           const JointVector& D, double target_tolerance_m, JointVector* q_io,
                           int* iterations, const Allowance* allowance, std::uint32_t* stuck,

@@ -155,6 +155,11 @@ class HandClearance {
   // The largest overlap of all capsules with `others` (m, ≤ 0 when apart, −inf when none near).
   double DeepestOverlap(const ArmData& data, std::span<const PlacedCapsule> others,
                         double margin_m) const;
+  // How far this hand at q is inside the hand of `other` (the other arm's HandClearance) at
+  // q_other: DeepestOverlap, no margin, with the other's capsules placed by q_other (m, ≤ 0 when
+  // apart, −inf when none near).
+  double HandsDepth(const JointVector& q, const HandClearance& other,
+                    const JointVector& q_other) const;
 
   // From q, the least change (the diagonal metric D, rad²-weighted like the IK's method) that
   // keeps every point target and active height bound of `targets` and lifts every capsule

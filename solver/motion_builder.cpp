@@ -7,7 +7,6 @@
 
 #include "core/check.h"
 #include "solver/hand_clearance.h"
-#include "solver/kinematics.h"
 
 namespace ph::solver {
 namespace {
@@ -106,19 +105,14 @@ std::vector<HandsOverlap> FindHandsOverlaps(const Motion& motion, const ArmModel
                                             const HandsOverlapOptions& options) {
   PH_CHECK(left.side() == Side::kLeft && right.side() == Side::kRight);
   PH_CHECK(options.step_s > 0 && options.merge_s >= 0);
-  const HandClearance left_hand(left, keyboard);
-  const std::vector<ClearanceCapsule> right_capsules = ClearanceCapsules(right);
+  const HandClearance left_hand(left, keyboard), right_hand(right, keyboard);
   std::vector<HandsOverlap> found;
-  std::vector<PlacedCapsule> placed;
-  ArmData left_data, right_data;
   const double start = motion.start_s(), end = motion.end_s();
   const long samples = std::lround(std::floor((end - start) / options.step_s));
   for (long i = 0; i <= samples; ++i) {
     const double t = start + static_cast<double>(i) * options.step_s;
-    ForwardKinematics(left, motion.Sample(Side::kLeft, t), &left_data);
-    ForwardKinematics(right, motion.Sample(Side::kRight, t), &right_data);
-    PlaceCapsules(right_capsules, right_data, &placed);
-    const double depth = left_hand.DeepestOverlap(left_data, placed, 0.0);
+    const double depth = left_hand.HandsDepth(motion.Sample(Side::kLeft, t), right_hand,
+                                              motion.Sample(Side::kRight, t));
     if (!(depth > options.threshold_m)) continue;
     if (found.empty() || t - found.back().last_s > options.merge_s) found.push_back({t, t, t, 0});
     HandsOverlap& o = found.back();

@@ -17,6 +17,7 @@
 
 #include "core/error.h"
 #include "scene/frame_builder.h"
+#include "solver/hand_clearance.h"
 #include "solver/motion_metrics.h"
 #include "tests/scene/library_contact.h"
 
@@ -64,9 +65,8 @@ Run Measure(const std::string& score, double offset_m) {
     run.frames += any;
     run.free_frames += free;
     const double hands_mm =
-        1e3 * scene::test_library::HandsOverlap(left_clearance, right_clearance, *piece,
-                                                builder.arm(solver::Side::kLeft).q,
-                                                builder.arm(solver::Side::kRight).q);
+        1e3 * left_clearance.HandsDepth(builder.arm(solver::Side::kLeft).q, right_clearance,
+                                        builder.arm(solver::Side::kRight).q);
     run.hands_frames += hands_mm > 2;
     run.hands_mm = std::max(run.hands_mm, hands_mm);
   }

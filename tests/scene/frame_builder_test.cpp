@@ -380,9 +380,9 @@ TEST_P(FrameBuilderTest, PadsTrackTheModelAndKeysOnlyMoveWhenPlayed) {
       }
     }
     {
-      const double mm = 1e3 * HandsOverlap(left_clearance, right_clearance, *piece,
-                                           builder.arm(solver::Side::kLeft).q,
-                                           builder.arm(solver::Side::kRight).q);
+      const double mm =
+          1e3 * left_clearance.HandsDepth(builder.arm(solver::Side::kLeft).q, right_clearance,
+                                          builder.arm(solver::Side::kRight).q);
       hands_frames += mm > 2;
       if (mm > hands_mm) {
         hands_mm = mm;

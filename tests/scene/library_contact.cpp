@@ -1,13 +1,8 @@
 #include "tests/scene/library_contact.h"
 
-#include <algorithm>
-#include <array>
-#include <vector>
-
 #include "scores/reader.h"
 #include "solver/fingering.h"
 #include "solver/key_frames.h"
-#include "solver/kinematics.h"
 #include "tests/test_util.h"
 
 namespace ph::scene::test_library {
@@ -79,17 +74,6 @@ double DepthInUnplayedKey(const raytrace::Vec3& v, const solver::Keyboard& keybo
     }
   }
   return 0;
-}
-
-double HandsOverlap(const solver::HandClearance& left, const solver::HandClearance& right,
-                    const Piece& piece, const solver::JointVector& q_left,
-                    const solver::JointVector& q_right) {
-  std::array<solver::ArmData, 2> data;
-  solver::ForwardKinematics(piece.left(), q_left, &data[0]);
-  solver::ForwardKinematics(piece.right(), q_right, &data[1]);
-  std::vector<solver::PlacedCapsule> right_capsules;
-  solver::PlaceCapsules(right.capsules(), data[1], &right_capsules);
-  return std::max(0.0, left.DeepestOverlap(data[0], right_capsules, 0.0));
 }
 
 }  // namespace ph::scene::test_library

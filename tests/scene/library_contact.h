@@ -1,8 +1,7 @@
 // A bundled score played by the default motion (method C, group b, with the hand clearance and
-// the fingers' shape), where its skin lies inside keys that no note is playing, and how far its
-// hands are inside each other: shared by scene_frame_test, which bounds them, and the
-// scene_contact_noise tool, which measures how much they move when the shoulders move by a
-// nanometre.
+// the fingers' shape), and where its skin lies inside keys that no note is playing: shared by
+// scene_frame_test, which bounds it, and the scene_contact_noise tool, which measures how much
+// that count moves when the shoulders move by a nanometre.
 #pragma once
 
 #include <array>
@@ -13,7 +12,6 @@
 #include "raytrace/vec.h"
 #include "scores/performance.h"
 #include "solver/arm_model.h"
-#include "solver/hand_clearance.h"
 #include "solver/keyboard.h"
 #include "solver/motion_builder.h"
 
@@ -55,12 +53,5 @@ int DigitOfBone(int bone);
 double DepthInUnplayedKey(const raytrace::Vec3& v, const solver::Keyboard& keyboard,
                           const std::array<double, solver::kNumKeys>& depressions,
                           const scores::Performance& p, double t, const solver::Key** key);
-
-// How far (m) the left hand's clearance capsules (hand_clearance.h, which bound the skin from
-// outside) lie inside the right's with the arms at q_left and q_right; 0 when they are apart.
-// `left` and `right` are the piece's two models' HandClearance.
-double HandsOverlap(const solver::HandClearance& left, const solver::HandClearance& right,
-                    const Piece& piece, const solver::JointVector& q_left,
-                    const solver::JointVector& q_right);
 
 }  // namespace ph::scene::test_library

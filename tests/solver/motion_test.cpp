@@ -7,6 +7,7 @@
 #include <utility>
 #include <vector>
 
+#include "solver/hand_clearance.h"
 #include "solver/key_frames.h"
 #include "solver/key_poses.h"
 #include "solver/kinematics.h"
@@ -240,6 +241,12 @@ TEST(HandsOverlapTest, NamesTheStretchWhereTheHandsShareAKey) {
         return w.find("hands are inside each other") != std::string::npos;
       });
   EXPECT_EQ(named, 1);
+  // The depth is one of the two hands' capsule pairs, the same seen from either hand.
+  const HandClearance left_hand(left, kb), right_hand(right, kb);
+  const JointVector q_left = built.motion.Sample(Side::kLeft, h.deepest_s);
+  const JointVector q_right = built.motion.Sample(Side::kRight, h.deepest_s);
+  EXPECT_NEAR(left_hand.HandsDepth(q_left, right_hand, q_right), h.deepest_m, 1e-12);
+  EXPECT_NEAR(right_hand.HandsDepth(q_right, left_hand, q_left), h.deepest_m, 1e-9);
   // A threshold deeper than the deepest finds nothing.
   HandsOverlapOptions deeper = o;
   deeper.threshold_m = h.deepest_m + 1e-4;
