@@ -61,9 +61,8 @@ struct HandsOverlapOptions {
 };
 
 // The stretches of `motion` (arms `left` and `right`) with the hands inside each other, in
-// time order. BuildMotion names each in a warning: Für Elise's bridge (both hands on D#5 and
-// E5 in turn) has them 48–50 mm inside each other over 27.3–30.2 s, which the hands-apart step
-// does not undo.
+// time order. BuildMotion names each in a warning: in Für Elise's bridge (both hands on D#5 and
+// E5 in turn) the hands-apart step leaves them up to 49 mm inside each other over 28.6–30.4 s.
 std::vector<HandsOverlap> FindHandsOverlaps(const Motion& motion, const ArmModel& left,
                                             const ArmModel& right, const Keyboard& keyboard,
                                             const HandsOverlapOptions& options = {});
