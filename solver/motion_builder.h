@@ -47,8 +47,8 @@ BuiltMotion BuildMotion(const scores::Performance& performance, const ArmModel& 
 
 // A stretch of a motion in which the two hands are inside each other: the left hand's clearance
 // capsules (hand_clearance.h; they hold the rendered skin) overlap the right's by more than the
-// threshold at every sample from first_s to last_s (gaps shorter than the merge time bridged),
-// deepest_m at deepest_s.
+// threshold: first_s and last_s are the first and last samples over it (gaps shorter than
+// merge_s bridged), deepest_m the deepest overlap, at deepest_s.
 struct HandsOverlap {
   double first_s = 0, last_s = 0;
   double deepest_s = 0, deepest_m = 0;
