@@ -293,8 +293,10 @@ struct CameraRigOptions {
   // passes beside the picture instead of filling it (at 15° azimuth the right sleeve hid the
   // keys), in front of the shoulders so that they stay out of it.
   CameraPresetOptions player{40, 58, 45, 0.04, 0.10, 0.04, 0, 0.5, 0.56};
-  // From the treble end, low, taking in the strings, tuning pins and dampers behind the keys.
-  CameraPresetOptions side{66, 24, 30, 0.04, 0.10, 0.10, 0, 0.6, 100, 0.5};
+  // From the treble end, low, along the keys to the hands, with the music desk and the dampers
+  // behind them (reaching 0.5 m behind the keys, the strings took half the picture and the
+  // hands were small in its corner).
+  CameraPresetOptions side{72, 22, 30, 0.04, 0.10, 0.10, 0, 0.6, 100, 0.2};
   // The right hand's region, tighter.
   CameraPresetOptions closeup_right{22, 48, 30, 0.06, 0.10, 0.06, 0, 0.45, 100};
   // Semitones added below the lowest and above the highest used pitch (clamped to the 88).
