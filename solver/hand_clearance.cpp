@@ -58,6 +58,14 @@ constexpr CapsuleSkin kPalmSkin[4] = {{0.0389, -0.0520, 0.0979, 0.0897},
                                       {-0.0124, -0.0660, 0.0751, 0.0910},
                                       {-0.0103, -0.0263, 0.0947, 0.0957},
                                       {-0.0183, -0.0215, 0.0995, 0.0979}};
+// A playing long finger's distal capsule (index..little, ClearanceCapsule::playing_tail_J): its
+// tail radius, 0.2-0.3 mm over the least that holds the rest skin on the shorter axis
+// (ClearanceCapsulesHoldTheRestSkin prints it), and how far its tail comes in from the
+// fingertip, as a fraction of that radius: the tip's sphere ends 0.2 radii past the fingertip,
+// 1.4-1.7 mm. At 0.4 (with the thumb's) Für Elise went 58 -> 87 frames over five offsets,
+// 71-137: chaotic.
+constexpr double kPlayingTipRadius[4] = {0.0421, 0.0436, 0.0408, 0.0362};
+constexpr double kPlayingTipInset = 0.8;
 constexpr CapsuleSkin kForearmSkin = {-0.0044, -0.0634, 0.1905, 0.1878};
 // Where the palm capsules start, as fractions of their MCP's offset from the wrist centre in
 // the hand frame (x along the hand, y across it), and where the forearm capsule starts along
@@ -164,6 +172,8 @@ std::vector<ClearanceCapsule> ClearanceCapsules(const ArmModel& model) {
     c.tail_J = tail + offset;
     c.head_radius_m = skin.head * hl;
     c.tail_radius_m = skin.tail * hl;
+    c.playing_tail_J = c.tail_J;
+    c.playing_tail_radius_m = c.tail_radius_m;
     c.chain = Chain(model, joint);
     c.part = part;
     c.segment = segment;
@@ -182,6 +192,12 @@ std::vector<ClearanceCapsule> ClearanceCapsules(const ArmModel& model) {
       const Eigen::Vector3d tail =
           s < 2 ? model.joint(joint + 1).p_PJ : Eigen::Vector3d(distal, 0, 0);
       add(joint, zero, tail, kDigitSkin[finger - 1][s], part, s);
+    }
+    if (finger > 1) {
+      ClearanceCapsule& tip = capsules.back();
+      tip.playing_tail_radius_m = kPlayingTipRadius[finger - 2] * hl;
+      tip.playing_tail_J = tip.tail_J - kPlayingTipInset * tip.playing_tail_radius_m *
+                                            (tip.tail_J - tip.head_J).normalized();
     }
   }
   const Eigen::Vector3d thumb_mcp = model.joint(FingerFirstJoint(1) + 2).p_PJ;
@@ -242,6 +258,12 @@ unsigned HandClearance::Fingers(ClearancePart part) {
   return index < kNumFingers ? 1u << index : (1u << kNumFingers) - 1;
 }
 
+bool HandClearance::Playing(ClearancePart part, const PlayedKeys& played) {
+  const unsigned fingers = Fingers(part);
+  return std::any_of(played.begin(), played.end(),
+                     [&](std::uint8_t bits) { return (bits & fingers) != 0; });
+}
+
 Eigen::Vector2d HandClearance::FloorSlope(double x, double z, double r, const PlayedKeys& played,
                                           ClearancePart part) const {
   constexpr double h = 0.0005;
@@ -268,16 +290,29 @@ Eigen::Vector2d HandClearance::FloorSlope(double x, double z, double r, const Pl
   return norm > 1.0 ? Eigen::Vector2d(slope / norm) : slope;
 }
 
+PlacedCapsule HandClearance::Place(const ArmData& data, int index, const PlayedKeys& played) const {
+  const ClearanceCapsule& c = capsules_[index];
+  const bool playing = Playing(c.part, played);
+  const Eigen::Matrix3d& R = data.R_KJ[c.joint];
+  PlacedCapsule p;
+  p.head = data.p_KJ[c.joint] + R * c.head_J;
+  p.tail = data.p_KJ[c.joint] + R * (playing ? c.playing_tail_J : c.tail_J);
+  p.head_radius_m = c.head_radius_m;
+  p.tail_radius_m = playing ? c.playing_tail_radius_m : c.tail_radius_m;
+  return p;
+}
+
 CapsuleDepth HandClearance::Depth(const ArmData& data, int index, const PlayedKeys& played,
                                   double margin_m) const {
   const ClearanceCapsule& c = capsules_[index];
-  const Eigen::Matrix3d& R = data.R_KJ[c.joint];
-  const Eigen::Vector3d head = data.p_KJ[c.joint] + R * c.head_J;
-  const Eigen::Vector3d tail = data.p_KJ[c.joint] + R * c.tail_J;
+  const PlacedCapsule placed = Place(data, index, played);
+  const Eigen::Vector3d& head = placed.head;
+  const Eigen::Vector3d& tail = placed.tail;
+  const Eigen::Vector3d& tail_J = Playing(c.part, played) ? c.playing_tail_J : c.tail_J;
   CapsuleDepth out;
   out.depth_m = -INFINITY;
   // Nothing of it reaches down to the black tops (the highest keys): clear.
-  const double r_max = std::max(c.head_radius_m, c.tail_radius_m);
+  const double r_max = std::max(placed.head_radius_m, placed.tail_radius_m);
   if (std::min(head.y(), tail.y()) - r_max > keyboard_.options().black_height_m + margin_m)
     return out;
   const int n = 1 + static_cast<int>(std::ceil((tail - head).norm() / options_.spacing_m));
@@ -286,7 +321,7 @@ CapsuleDepth HandClearance::Depth(const ArmData& data, int index, const PlayedKe
   for (int i = 0; i <= n; ++i) {
     const double s = static_cast<double>(i) / n;
     const Eigen::Vector3d p = head + s * (tail - head);
-    const double r = c.head_radius_m + s * (c.tail_radius_m - c.head_radius_m);
+    const double r = placed.head_radius_m + s * (placed.tail_radius_m - placed.head_radius_m);
     // A point higher than the highest key top within its reach (white tops at 0, black ones
     // only behind black_front_z_) plus the margin and the active band cannot matter.
     const double highest = p.z() - r > black_front_z_ ? 0.0 : black_top;
@@ -294,7 +329,7 @@ CapsuleDepth HandClearance::Depth(const ArmData& data, int index, const PlayedKe
     const double depth = Floor(p.x(), p.z(), r, played, fingers) + margin_m - p.y();
     if (depth > out.depth_m) {
       out.depth_m = depth;
-      out.p_J = c.head_J + s * (c.tail_J - c.head_J);
+      out.p_J = c.head_J + s * (tail_J - c.head_J);
       out.radius_m = r;
     }
   }

@@ -29,6 +29,20 @@ struct ClearanceCapsule {
   Eigen::Vector3d tail_J = Eigen::Vector3d::Zero();
   double head_radius_m = 0.0;
   double tail_radius_m = 0.0;
+  // Where its digit plays a key (HandClearance::Place): a long finger's distal capsule then ends
+  // this short of the fingertip, with this tail radius, so that it holds the tip without
+  // reaching past it. The full capsule's tail sphere reaches 6-7 mm beyond the tip, and a pad
+  // pressing a white key just in front of a black one or beside its neighbour put it in that
+  // key, where no pose with the pad held clears it: the step stalled, and its allowance let the
+  // phalanx stay that deep (over five shoulder offsets, Für Elise's frames with skin in unplayed
+  // keys 58.2 -> 54.0, K. 545's 95.0 -> 88.8, scene_contact_noise). A free finger keeps the full
+  // tip: its sphere is the margin that keeps a fingertip from grazing the keys (every finger
+  // short: Für Elise 72 frames at offset 0). So does the thumb, which plays on the side of its
+  // tip: short, it halved the arm snaps, but at inset 0.8 its side grazed the key beside its
+  // own (Für Elise 54 -> 66 frames) and at 0.5 free fingers went deep into keys (K. 545's
+  // deepest 3.6 -> 20.5 mm). Every other capsule has these equal to tail_J and tail_radius_m.
+  Eigen::Vector3d playing_tail_J = Eigen::Vector3d::Zero();
+  double playing_tail_radius_m = 0.0;
   std::uint32_t chain = 0;  // bit j set when joint j moves the capsule
   ClearancePart part = ClearancePart::kPalm;
   int segment = 0;  // along its digit from the hand: 0 metacarpal (thumb) / proximal, 1, 2;
@@ -145,6 +159,9 @@ class HandClearance {
   const std::vector<ClearanceCapsule>& capsules() const { return capsules_; }
   const ClearanceOptions& options() const { return options_; }
 
+  // Capsule `index` placed at the pose of `data` as Depth measures it: with its playing tail
+  // where its digit has a key in `played` (ClearanceCapsule::playing_tail_J).
+  PlacedCapsule Place(const ArmData& data, int index, const PlayedKeys& played) const;
   CapsuleDepth Depth(const ArmData& data, int index, const PlayedKeys& played,
                      double margin_m) const;
   // The deepest of all capsules (m, ≤ 0 when clear) and which one (or −1).
@@ -199,6 +216,8 @@ class HandClearance {
  private:
   // The played bits a capsule of `part` may enter (its digit's; the palm's and wrist's any).
   static unsigned Fingers(ClearancePart part);
+  // Whether any key in `played` is played by a digit `part` covers.
+  static bool Playing(ClearancePart part, const PlayedKeys& played);
 
   const ArmModel& model_;
   const Keyboard& keyboard_;

@@ -27,7 +27,7 @@ using namespace ph;
 
 struct Run {
   int frames = 0, free_frames = 0;
-  double deepest_mm = 0;
+  double deepest_mm = 0, free_deepest_mm = 0;  // the latter of the fingers playing nothing
   int hands_frames = 0;  // the hands' capsules more than 2 mm inside each other
   double hands_mm = 0;
   long arm_snaps = 0;
@@ -59,7 +59,10 @@ Run Measure(const std::string& score, double offset_m) {
         any = true;
         run.deepest_mm = std::max(run.deepest_mm, 1e3 * d);
         const int digit = scene::test_library::DigitOfBone(bones[i]);
-        free |= digit > 0 && scene::test_library::FingerFree(piece->performance, hand, digit, t);
+        if (digit > 0 && scene::test_library::FingerFree(piece->performance, hand, digit, t)) {
+          free = true;
+          run.free_deepest_mm = std::max(run.free_deepest_mm, 1e3 * d);
+        }
       }
     }
     run.frames += any;
@@ -116,10 +119,10 @@ int main(int argc, char** argv) {
         runs.push_back(Measure(score, offset));
         const Run& r = runs.back();
         std::printf(
-            "%s %+g m: %d frames (fingers playing nothing %d), deepest %.2f mm, %ld arm "
-            "snaps, hands inside each other %d frames (deepest %.1f mm)\n",
-            score.c_str(), offset, r.frames, r.free_frames, r.deepest_mm, r.arm_snaps,
-            r.hands_frames, r.hands_mm);
+            "%s %+g m: %d frames (fingers playing nothing %d, deepest %.2f mm), deepest %.2f "
+            "mm, %ld arm snaps, hands inside each other %d frames (deepest %.1f mm)\n",
+            score.c_str(), offset, r.frames, r.free_frames, r.free_deepest_mm, r.deepest_mm,
+            r.arm_snaps, r.hands_frames, r.hands_mm);
         std::fflush(stdout);
       }
       const auto stat = [&](auto field) {
@@ -135,10 +138,11 @@ int main(int argc, char** argv) {
         return std::string(text);
       };
       std::printf(
-          "%s mean over %zu offsets: %s frames, %s free, deepest %s mm, %s arm snaps, hands "
-          "inside each other %s frames (deepest %s mm)\n",
+          "%s mean over %zu offsets: %s frames, %s free (deepest %s mm), deepest %s mm, %s arm "
+          "snaps, hands inside each other %s frames (deepest %s mm)\n",
           score.c_str(), runs.size(), stat([](const Run& r) { return r.frames; }).c_str(),
           stat([](const Run& r) { return r.free_frames; }).c_str(),
+          stat([](const Run& r) { return r.free_deepest_mm; }).c_str(),
           stat([](const Run& r) { return r.deepest_mm; }).c_str(),
           stat([](const Run& r) { return static_cast<double>(r.arm_snaps); }).c_str(),
           stat([](const Run& r) { return r.hands_frames; }).c_str(),

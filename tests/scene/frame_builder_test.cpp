@@ -85,8 +85,8 @@ TEST(ClearanceCapsules, HoldTheRestSkin) {
   const std::vector<solver::ClearanceCapsule> capsules = solver::ClearanceCapsules(model);
   // Per capsule, its vertices in the carrier's frame and where they project on the axis.
   std::vector<std::vector<std::pair<double, Eigen::Vector3d>>> assigned(capsules.size());
-  double worst = -1;
-  int checked = 0;
+  double worst = -1, worst_playing = -1;
+  int checked = 0, checked_playing = 0;
   for (size_t v = 0; v < meshes.skin.positions.size(); ++v) {
     const int carrier = segments[meshes.skin.bone_hint[v]].carrier;
     const Eigen::Vector3d p = ToEigen(meshes.skin.positions[v]);
@@ -118,6 +118,16 @@ TEST(ClearanceCapsules, HoldTheRestSkin) {
     ++checked;
     worst = std::max(worst, best);
     const solver::ClearanceCapsule& c = capsules[best_i];
+    // A long finger's distal capsule where the finger plays ends short of the tip
+    // (ClearanceCapsule::playing_tail_J): it too must hold its vertices.
+    if (c.playing_tail_J != c.tail_J) {
+      const Eigen::Vector3d a = data.p_KJ[c.joint] + data.R_KJ[c.joint] * c.head_J;
+      const Eigen::Vector3d b = data.p_KJ[c.joint] + data.R_KJ[c.joint] * c.playing_tail_J;
+      const double s = std::clamp((p - a).dot(b - a) / (b - a).squaredNorm(), 0.0, 1.0);
+      const double r = c.head_radius_m + s * (c.playing_tail_radius_m - c.head_radius_m);
+      worst_playing = std::max(worst_playing, (p - (a + s * (b - a))).norm() - r);
+      ++checked_playing;
+    }
     assigned[best_i].emplace_back(best_s,
                                   data.R_KJ[c.joint].transpose() * (p - data.p_KJ[c.joint]));
   }
@@ -165,10 +175,25 @@ TEST(ClearanceCapsules, HoldTheRestSkin) {
         "radii %.4f %.4f (HL)\n",
         i, static_cast<int>(c.part), c.segment, c.joint, assigned[i].size(), mid.x() / hl,
         mid.y() / hl, (best_r0 + pad) / hl, (best_r1 + pad) / hl);
+    if (c.playing_tail_J == c.tail_J) continue;
+    // The playing tip's least tail radius on its shorter axis, the head radius as it is.
+    double r1 = 0;
+    const Eigen::Vector3d axis = c.playing_tail_J - c.head_J;
+    for (const auto& [s0, local] : assigned[i]) {
+      const double s = std::clamp((local - c.head_J).dot(axis) / axis.squaredNorm(), 0.0, 1.0);
+      const double d = (local - (c.head_J + s * axis)).norm();
+      if (s > 1e-3) r1 = std::max(r1, (d - c.head_radius_m * (1 - s)) / s);
+    }
+    std::printf("  playing tip: tail radius %.4f (HL) holds it; %.4f used\n", r1 / hl,
+                c.playing_tail_radius_m / hl);
   }
   std::printf("%d hand vertices checked, worst %.3f mm outside\n", checked, 1e3 * worst);
+  std::printf("%d fingertip vertices checked against the playing tips, worst %.3f mm outside\n",
+              checked_playing, 1e3 * worst_playing);
   EXPECT_GT(checked, static_cast<int>(meshes.skin.positions.size() / 2));
   EXPECT_LE(worst, 0.0);
+  EXPECT_GT(checked_playing, 100);
+  EXPECT_LE(worst_playing, 0.0);
 }
 
 // Per piece, what the skin inside unplayed keys is held to (measured; see the report of the
@@ -540,15 +565,22 @@ TEST_P(FrameBuilderTest, PadsTrackTheModelAndKeysOnlyMoveWhenPlayed) {
   // (about 1e-16) 91; the other four moved by at most one frame. A K. 545 failure after a change
   // that is not meant to touch it may be that noise: judge such a change on the other scores,
   // and every solver change on the mean over shoulder offsets that scene_contact_noise prints
-  // (tests/scene/contact_noise.cpp). With offsets 0, ±1 nm and ±1 µm it gives Für Elise 56–62
+  // (tests/scene/contact_noise.cpp). With offsets 0, ±1 nm and ±1 µm it gave Für Elise 56–62
   // frames (mean 58.2), K. 545 78–107 (95.0), the chords 479, the scale 6–7, the thumb-under
-  // study 16–17: the bounds are the offset 0, K. 545's the lowest of its five.
+  // study 16–17. A playing long finger's distal capsule ending at its tip, not a sphere past it
+  // (ClearanceCapsule::playing_tail_J; the thumb's as it was), over those five offsets: Für Elise
+  // 58.2 → 54.0 frames (52–56; free fingers 3.4 → 2.0 frames, deepest 4.4 → 3.9 mm, arm snaps
+  // 21.8 → 18.2), K. 545 95.0 → 88.8 (72–101; free 63.4 → 60.4 frames, arm snaps 72.6 → 67.4,
+  // but its free fingers' deepest 5.2 → 7.8 mm: 8.0 mm in three of five, the left index in A3
+  // while the thumb strikes C4 again at 10.9 s), the chords 479 → 480, the scale 6.2 → 7.0
+  // (deepest 6.1 → 6.5 mm), the thumb-under study 16.8 → 16.6. The bounds are the offset 0,
+  // where K. 545 went 78 → 92 frames (its lowest of five before; 88.8 is its mean now).
   const std::map<std::string, ContactBound> bounds = {
-      {"fur_elise", {56, 9.9, 2, 4.2, 76}},           // of 1260 frames
-      {"k545_opening", {78, 18.9, 53, 3.6, 6}},       // of 660
-      {"chord_progression", {479, 15.6, 0, 0.0, 0}},  // of 499
+      {"fur_elise", {52, 9.9, 2, 4.0, 74}},           // of 1260 frames
+      {"k545_opening", {92, 18.9, 68, 8.1, 6}},       // of 660
+      {"chord_progression", {480, 15.6, 0, 0.0, 0}},  // of 499
       {"c_major_scale", {7, 6.3, 2, 3.8, 0}},         // of 347
-      {"thumb_under", {16, 4.9, 13, 4.9, 0}},         // of 379
+      {"thumb_under", {17, 4.9, 13, 4.9, 0}},         // of 379
   };
   const ContactBound& bound = bounds.at(GetParam());
   EXPECT_LE(static_cast<int>(frames_with_contact.size()), bound.frames);

@@ -5,25 +5,25 @@
 #include <gtest/gtest.h>
 #include <Eigen/Geometry>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
+#include <utility>
 
 namespace ph::solver {
 namespace {
 
-// The depth by brute force: the lowest point of each axis sphere (the same axis points the
-// implementation checks) over the top of any key not played, from 14 400 directions.
-double BruteDepth(const HandClearance& clearance, const Keyboard& keyboard, const ArmData& data,
-                  int index, const PlayedKeys& played, double margin_m) {
-  const ClearanceCapsule& c = clearance.capsules()[index];
-  const Eigen::Vector3d head = data.p_KJ[c.joint] + data.R_KJ[c.joint] * c.head_J;
-  const Eigen::Vector3d tail = data.p_KJ[c.joint] + data.R_KJ[c.joint] * c.tail_J;
-  const int n =
-      1 + static_cast<int>(std::ceil((tail - head).norm() / clearance.options().spacing_m));
+// The depth by brute force: the lowest point of each axis sphere of `c` (placed as
+// HandClearance::Place has it; the axis points the implementation checks) over the top of any
+// key not played, from 14 400 directions.
+double BruteDepth(const PlacedCapsule& c, const Keyboard& keyboard, const PlayedKeys& played,
+                  double margin_m, double spacing_m) {
+  const int n = 1 + static_cast<int>(std::ceil((c.tail - c.head).norm() / spacing_m));
   double deepest = -INFINITY;
   for (int i = 0; i <= n; ++i) {
     const double s = static_cast<double>(i) / n;
-    const Eigen::Vector3d p = head + s * (tail - head);
+    const Eigen::Vector3d p = c.head + s * (c.tail - c.head);
     const double r = c.head_radius_m + s * (c.tail_radius_m - c.head_radius_m);
     // The lower hemisphere only: the upper one is never the lowest point over a key.
     for (int a = 0; a < 120; ++a) {
@@ -94,9 +94,12 @@ TEST(HandClearance, DepthMatchesBruteForceSpheres) {
   const HandClearance clearance(model, keyboard);
   // The rest pose rests the fingers on the keys: several capsules are inside them.
   ArmData data;
-  PlayedKeys played{};
   int inside = 0;
-  for (double lower : {0.0, 0.1}) {
+  // The long fingers playing a key far away: their distal capsules' shorter playing tips.
+  PlayedKeys far{};
+  far[0] = 0x1e;
+  for (const auto& [lower, played] :
+       {std::pair{0.0, PlayedKeys{}}, std::pair{0.1, PlayedKeys{}}, std::pair{0.1, far}}) {
     JointVector q = model.q_b();
     q[kShoulderFlexion] -= lower;
     ForwardKinematics(model, q, &data);
@@ -108,12 +111,58 @@ TEST(HandClearance, DepthMatchesBruteForceSpheres) {
       // within a millimetre of it: the floor takes a black key's base outline (the collision
       // one, 0.4 mm wider each side than the top face ContainsTop tests), where the sphere is
       // steep.
-      const double brute = BruteDepth(clearance, keyboard, data, i, played, 0.001);
+      const double brute = BruteDepth(clearance.Place(data, i, played), keyboard, played, 0.001,
+                                      clearance.options().spacing_m);
       EXPECT_LE(brute, depth + 1e-9) << "capsule " << i;
       EXPECT_GT(brute, depth - 1.5e-3) << "capsule " << i;
     }
   }
   EXPECT_GE(inside, 3);
+}
+
+// A long finger that plays a key has its distal capsule end at the fingertip: the full capsule's
+// tail sphere reaches 6-7 mm past it, into the key in front of a pressing pad, where no pose
+// with the pad held clears it. The short one still holds the pad (and the rest skin:
+// ClearanceCapsules.HoldTheRestSkin); a free finger and the thumb keep the full tip.
+TEST(HandClearance, APlayingFingertipEndsAtTheTip) {
+  const Keyboard& keyboard = DefaultKeyboard();
+  const ArmModel model({}, Side::kRight);
+  const HandClearance clearance(model, keyboard);
+  ArmData data;
+  ForwardKinematics(model, model.q_b(), &data);
+  for (int f = 0; f < kNumFingers; ++f) {
+    const int tip = 3 * f + 2;
+    const ClearanceCapsule& c = clearance.capsules()[tip];
+    PlayedKeys by_it{}, by_the_others{};
+    by_it[60 - kLowestPitch] = static_cast<std::uint8_t>(1u << f);
+    by_the_others[60 - kLowestPitch] = static_cast<std::uint8_t>(0x1f & ~(1u << f));
+    const PlacedCapsule full = clearance.Place(data, tip, PlayedKeys{});
+    const PlacedCapsule free = clearance.Place(data, tip, by_the_others);
+    const PlacedCapsule playing = clearance.Place(data, tip, by_it);
+    // How far each reaches along the bone past the full axis's end (the fingertip), mm.
+    const Eigen::Vector3d u = (full.tail - full.head).normalized();
+    const auto past_tip = [&](const PlacedCapsule& p) {
+      return 1e3 * ((p.tail - full.tail).dot(u) + p.tail_radius_m);
+    };
+    EXPECT_EQ(free.tail, full.tail) << "finger " << f + 1;
+    EXPECT_EQ(free.tail_radius_m, full.tail_radius_m) << "finger " << f + 1;
+    EXPECT_GT(past_tip(full), 5.5) << "finger " << f + 1;
+    if (f == 0) {
+      EXPECT_EQ(playing.tail, full.tail);
+      EXPECT_EQ(playing.tail_radius_m, full.tail_radius_m);
+    } else {
+      EXPECT_GT(past_tip(playing), 1.0) << "finger " << f + 1;
+      EXPECT_LT(past_tip(playing), 2.0) << "finger " << f + 1;
+      EXPECT_LT(past_tip(playing), past_tip(full) - 4.0) << "finger " << f + 1;
+    }
+    // The pad lies inside it.
+    const Eigen::Vector3d pad = data.p_KP[f];
+    const Eigen::Vector3d axis = playing.tail - playing.head;
+    const double s = std::clamp((pad - playing.head).dot(axis) / axis.squaredNorm(), 0.0, 1.0);
+    const double r = playing.head_radius_m + s * (playing.tail_radius_m - playing.head_radius_m);
+    EXPECT_LT((pad - (playing.head + s * axis)).norm(), r) << "finger " << f + 1;
+    EXPECT_EQ(c.joint, model.point(f).joint);
+  }
 }
 
 TEST(HandClearance, ClearLiftsTheHandAndKeepsThePressingPad) {

@@ -125,12 +125,17 @@ INSTANTIATE_TEST_SUITE_P(
                       PatternCase{"thumb_under.musicxml", IkMethod::kWeightedPrior, true},
                       // The free fingers' clearance (method C, as the scene renders it), with
                       // the arm snaps reached, to keep them from getting worse (Für Elise C b
-                      // 46 → 17 with KeyPoseOptions::lift_max_arm_change_rad).
-                      PatternCase{"fur_elise.musicxml", IkMethod::kPrior, false, true, 15},
-                      PatternCase{"fur_elise.musicxml", IkMethod::kPrior, true, true, 17},
-                      PatternCase{"k545_opening.musicxml", IkMethod::kPrior, false, true, 31},
-                      PatternCase{"k545_opening.musicxml", IkMethod::kPrior, true, true, 72},
-                      PatternCase{"chord_progression.musicxml", IkMethod::kPrior, true, true, 11},
+                      // 46 → 17 with KeyPoseOptions::lift_max_arm_change_rad). A playing long
+                      // finger's distal capsule ending at its tip (ClearanceCapsule::
+                      // playing_tail_J): C a 15 → 10 and 31 → 27; C b Für Elise 17 → 19, K. 545
+                      // 72 → 66, the chords 11 → 12 (over five shoulder offsets, as
+                      // scene_contact_noise prints them, C b Für Elise 21.8 → 18.2, K. 545 72.6
+                      // → 67.4, the chords 11.2 → 12.4).
+                      PatternCase{"fur_elise.musicxml", IkMethod::kPrior, false, true, 10},
+                      PatternCase{"fur_elise.musicxml", IkMethod::kPrior, true, true, 19},
+                      PatternCase{"k545_opening.musicxml", IkMethod::kPrior, false, true, 27},
+                      PatternCase{"k545_opening.musicxml", IkMethod::kPrior, true, true, 66},
+                      PatternCase{"chord_progression.musicxml", IkMethod::kPrior, true, true, 12},
                       PatternCase{"thumb_under.musicxml", IkMethod::kPrior, true, true, 8}),
     PatternName);
 
