@@ -292,7 +292,10 @@ Eigen::Vector2d HandClearance::FloorSlope(double x, double z, double r, const Pl
 
 PlacedCapsule HandClearance::Place(const ArmData& data, int index, const PlayedKeys& played) const {
   const ClearanceCapsule& c = capsules_[index];
-  const bool playing = Playing(c.part, played);
+  return Place(data, c, Playing(c.part, played));
+}
+
+PlacedCapsule HandClearance::Place(const ArmData& data, const ClearanceCapsule& c, bool playing) {
   const Eigen::Matrix3d& R = data.R_KJ[c.joint];
   PlacedCapsule p;
   p.head = data.p_KJ[c.joint] + R * c.head_J;
@@ -305,10 +308,11 @@ PlacedCapsule HandClearance::Place(const ArmData& data, int index, const PlayedK
 CapsuleDepth HandClearance::Depth(const ArmData& data, int index, const PlayedKeys& played,
                                   double margin_m) const {
   const ClearanceCapsule& c = capsules_[index];
-  const PlacedCapsule placed = Place(data, index, played);
+  const bool playing = Playing(c.part, played);
+  const PlacedCapsule placed = Place(data, c, playing);
   const Eigen::Vector3d& head = placed.head;
   const Eigen::Vector3d& tail = placed.tail;
-  const Eigen::Vector3d& tail_J = Playing(c.part, played) ? c.playing_tail_J : c.tail_J;
+  const Eigen::Vector3d& tail_J = playing ? c.playing_tail_J : c.tail_J;
   CapsuleDepth out;
   out.depth_m = -INFINITY;
   // Nothing of it reaches down to the black tops (the highest keys): clear.

@@ -218,6 +218,8 @@ class HandClearance {
   static unsigned Fingers(ClearancePart part);
   // Whether any key in `played` is played by a digit `part` covers.
   static bool Playing(ClearancePart part, const PlayedKeys& played);
+  // `c` placed at the pose of `data`, with its playing tail or its full one.
+  static PlacedCapsule Place(const ArmData& data, const ClearanceCapsule& c, bool playing);
 
   const ArmModel& model_;
   const Keyboard& keyboard_;
