@@ -196,6 +196,76 @@ TEST(ClearanceCapsules, HoldTheRestSkin) {
   EXPECT_LE(worst_playing, 0.0);
 }
 
+// The same over a piece, posed (the solver relies on it: every frame with skin in a key it does
+// not play is a frame where it left a capsule there): each vertex of a digit's bones and the
+// thenar, skinned by the frame builder (no key contact), against every capsule placed by the
+// frame's pose, and the digits' against their playing tips too. The thenar's skin, blended
+// between the palm and the thumb's CMC, goes up to 1.6 mm outside (measured over the bundled
+// excerpts: 1.1 mm in the chords, 1.4 mm in Für Elise), 0.6 mm past the solver's margin
+// (ClearanceOptions::margin_m); the digits' stay inside.
+TEST(ClearanceCapsules, HoldThePosedSkin) {
+  const auto piece = LoadPiece("thumb_under");
+  const solver::Keyboard& keyboard = solver::DefaultKeyboard();
+  FrameBuilderOptions options;
+  options.key_contact_m = 0;
+  FrameBuilder builder(piece->built->motion, piece->left(), piece->right(), keyboard, options);
+  const solver::Motion& motion = piece->built->motion;
+  solver::PlayedKeys everything;
+  everything.fill(0x1f);
+  double digits = -1, tips = -1, thenar = -1;
+  long checked = 0;
+  for (double t = motion.start_s(); t <= motion.end_s(); t += 1 / kFps) {
+    builder.Build(t);
+    for (solver::Side side : {solver::Side::kLeft, solver::Side::kRight}) {
+      const solver::ArmModel& model = side == solver::Side::kLeft ? piece->left() : piece->right();
+      const solver::HandClearance clearance(model, keyboard);
+      const std::vector<solver::ClearanceCapsule>& capsules = clearance.capsules();
+      const ArmFrame& arm = builder.arm(side);
+      solver::ArmData data;
+      solver::ForwardKinematics(model, arm.q, &data);
+      std::vector<solver::PlacedCapsule> placed, playing(capsules.size());
+      solver::PlaceCapsules(capsules, data, &placed);
+      for (size_t i = 0; i < capsules.size(); ++i)
+        playing[i] = clearance.Place(data, static_cast<int>(i), everything);
+      const auto outside = [](const solver::PlacedCapsule& c, const Eigen::Vector3d& p) {
+        const Eigen::Vector3d ab = c.tail - c.head;
+        const double s = std::clamp((p - c.head).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
+        return (p - (c.head + s * ab)).norm() -
+               (c.head_radius_m + s * (c.tail_radius_m - c.head_radius_m));
+      };
+      const auto segments = ComputeBoneSegments(model, arm.q);
+      const std::vector<uint8_t>& bones = builder.meshes(side).skin.bone_hint;
+      for (size_t v = 0; v < arm.skin_positions.size(); ++v) {
+        const int carrier = segments[bones[v]].carrier;
+        // The capsule of its bone it lies deepest in (the thumb's metacarpal frame carries the
+        // thenar's two as well), for the report; then how far it is outside all of them.
+        const Eigen::Vector3d p = ToEigen(arm.skin_positions[v]);
+        int own = -1;
+        for (size_t i = 0; i < capsules.size(); ++i)
+          if (capsules[i].joint == carrier && capsules[i].part <= solver::ClearancePart::kLittle &&
+              (own < 0 || outside(placed[i], p) < outside(placed[own], p)))
+            own = static_cast<int>(i);
+        if (own < 0) continue;
+        double least = 1e30;
+        for (const solver::PlacedCapsule& c : placed)
+          least = std::min(least, outside(c, p));
+        ++checked;
+        double& group = capsules[own].segment >= 3 ? thenar : digits;
+        group = std::max(group, least);
+        if (capsules[own].segment == 2) tips = std::max(tips, outside(playing[own], p));
+      }
+    }
+  }
+  std::printf(
+      "%ld vertex-frames: outside their capsules by at most %.2f mm (digits), %.2f mm "
+      "(the playing tips), %.2f mm (the thenar)\n",
+      checked, 1e3 * digits, 1e3 * tips, 1e3 * thenar);
+  EXPECT_GT(checked, 1000000);
+  EXPECT_LE(digits, 0.0);
+  EXPECT_LE(tips, 0.0);
+  EXPECT_LE(thenar, 0.0017);
+}
+
 // Per piece, what the skin inside unplayed keys is held to (measured; see the report of the
 // session that added the clearance capsules): frames with any vertex deeper than 0.5 mm and the
 // deepest, for the whole skin and for the fingers that play nothing at the time.
