@@ -1,12 +1,15 @@
 // A tool (not a test): how far scene_frame_test's contact count moves when nothing that should
-// matter changes. scene_contact_noise [--offsets M,M,...] [SCORE...] plays each bundled score
-// (default: the five of the test) as the test does, once per offset with both shoulders moved
+// matter changes. scene_contact_noise [--frames] [--offsets M,M,...] [SCORE...] plays each bundled
+// score (default: the five of the test) as the test does, once per offset with both shoulders moved
 // along x by that many metres (default 0, ±1 nm, ±1 µm), and prints per run the frames (30 fps)
 // with skin more than 0.5 mm inside an unplayed key, those of fingers playing nothing, the
 // deepest, the arm snaps (MotionMetrics at 60 fps) and the frames with the hands' capsules more
 // than 2 mm inside each other (and the deepest); then per score the mean and the range.
 // The key-pose solver is warm-started pose after pose, so a nanometre can send it down another
 // path: judge a solver change on the mean over the offsets, not on the offset 0 the test sees.
+// With --frames it also lists, per run, each frame with skin in an unplayed key and per arm
+// there: the key and the bone of its deepest vertex (named by the joint whose frame carries it:
+// thumb_ip_flexion is the thumb's distal phalanx), how deep, and how many vertices are in.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -33,7 +36,7 @@ struct Run {
   long arm_snaps = 0;
 };
 
-Run Measure(const std::string& score, double offset_m) {
+Run Measure(const std::string& score, double offset_m, bool list_frames) {
   const auto piece = scene::test_library::LoadPiece(score, offset_m);
   const solver::Keyboard& keyboard = solver::DefaultKeyboard();
   const solver::Motion& motion = piece->built->motion;
@@ -50,6 +53,8 @@ Run Measure(const std::string& score, double offset_m) {
       const std::vector<uint8_t>& bones = builder.meshes(side).skin.bone_hint;
       const scores::Hand hand =
           side == solver::Side::kLeft ? scores::Hand::kLeft : scores::Hand::kRight;
+      int inside = 0, deepest_pitch = 0, deepest_bone = 0;
+      double deepest = -1;
       for (size_t i = 0; i < arm.skin_positions.size(); ++i) {
         const solver::Key* key = nullptr;
         const double d = scene::test_library::DepthInUnplayedKey(arm.skin_positions[i], keyboard,
@@ -57,12 +62,29 @@ Run Measure(const std::string& score, double offset_m) {
                                                                  piece->performance, t, &key);
         if (key == nullptr) continue;
         any = true;
+        ++inside;
+        if (d > deepest) {
+          deepest = d;
+          deepest_pitch = key->pitch;
+          deepest_bone = bones[i];
+        }
         run.deepest_mm = std::max(run.deepest_mm, 1e3 * d);
         const int digit = scene::test_library::DigitOfBone(bones[i]);
         if (digit > 0 && scene::test_library::FingerFree(piece->performance, hand, digit, t)) {
           free = true;
           run.free_deepest_mm = std::max(run.free_deepest_mm, 1e3 * d);
         }
+      }
+      if (list_frames && inside > 0) {
+        const int digit = scene::test_library::DigitOfBone(deepest_bone);
+        const bool idle =
+            digit > 0 && scene::test_library::FingerFree(piece->performance, hand, digit, t);
+        const std::string bone = deepest_bone < solver::kNumJoints
+                                     ? std::string(solver::kJointNames[deepest_bone])
+                                     : std::string("shoulder base");
+        std::printf("  %.3f s %s: key %d, %s%s, %.1f mm deep, %d vertices\n", t,
+                    side == solver::Side::kLeft ? "left" : "right", deepest_pitch, bone.c_str(),
+                    idle ? " (playing nothing)" : "", 1e3 * deepest, inside);
       }
     }
     run.frames += any;
@@ -84,9 +106,12 @@ Run Measure(const std::string& score, double offset_m) {
 int main(int argc, char** argv) {
   std::vector<double> offsets = {0, 1e-9, -1e-9, 1e-6, -1e-6};
   std::vector<std::string> scores;
+  bool list_frames = false;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
-    if (arg == "--offsets" && i + 1 < argc) {
+    if (arg == "--frames") {
+      list_frames = true;
+    } else if (arg == "--offsets" && i + 1 < argc) {
       offsets.clear();
       std::string list = argv[++i];
       for (size_t start = 0; start <= list.size();) {
@@ -104,7 +129,8 @@ int main(int argc, char** argv) {
         start = comma + 1;
       }
     } else if (arg.rfind("-", 0) == 0) {
-      std::fprintf(stderr, "usage: scene_contact_noise [--offsets M,M,...] [SCORE...]\n");
+      std::fprintf(stderr,
+                   "usage: scene_contact_noise [--frames] [--offsets M,M,...] [SCORE...]\n");
       return 2;
     } else {
       scores.push_back(arg);
@@ -116,7 +142,7 @@ int main(int argc, char** argv) {
     for (const std::string& score : scores) {
       std::vector<Run> runs;
       for (double offset : offsets) {
-        runs.push_back(Measure(score, offset));
+        runs.push_back(Measure(score, offset, list_frames));
         const Run& r = runs.back();
         std::printf(
             "%s %+g m: %d frames (fingers playing nothing %d, deepest %.2f mm), deepest %.2f "

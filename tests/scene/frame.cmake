@@ -9,6 +9,16 @@ ph_add_test(scene_frame_test frame_builder_test.cpp LIBS ph_scene_library_contac
 add_executable(scene_contact_noise contact_noise.cpp)
 target_link_libraries(scene_contact_noise PRIVATE ph_scene_library_contact)
 ph_target_defaults(scene_contact_noise)
+# The tool itself: its per-frame list on the scale (one offset; the scale has 7 such frames,
+# should it have none one day, point this at a score that still has some), and a bad option
+# refused with the usage.
+add_test(NAME scene_contact_noise_frames
+         COMMAND scene_contact_noise --frames --offsets 0 c_major_scale)
+set_tests_properties(scene_contact_noise_frames PROPERTIES LABELS slow PASS_REGULAR_EXPRESSION
+                     "[0-9.]+ s (left|right): key [0-9]+, [a-z_]+.*, [0-9.]+ mm deep, [0-9]+ vertices")
+add_test(NAME scene_contact_noise_usage COMMAND scene_contact_noise --no-such-option)
+set_tests_properties(scene_contact_noise_usage PROPERTIES PASS_REGULAR_EXPRESSION
+                     "usage: scene_contact_noise \\[--frames\\]")
 add_executable(scene_frame_still frame_still.cpp)
 target_link_libraries(scene_frame_still PRIVATE ph_config)
 ph_target_defaults(scene_frame_still)
