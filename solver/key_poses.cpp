@@ -52,7 +52,7 @@ int PressedKey(const Keyboard& keyboard, const FingerTarget& target) {
   return target.p_KF.y() < keyboard.key(target.pitch).top_y ? target.pitch : -1;
 }
 
-// Marks the keys of the frame's fingers that have a target (and are not let go by `dropped`):
+// Marks the keys of the frame's fingers that have a target (and are not left out by `dropped`):
 // each finger may enter its own.
 template <typename Dropped>
 void MarkPlayed(const KeyFrame& frame, Dropped dropped, PlayedKeys* played) {
@@ -204,8 +204,14 @@ KeyPose PoseSolver::Solve(const KeyFrame& frame, const JointVector& q0, Drop dro
     strikes |= t.role == FingerRole::kKeying || t.role == FingerRole::kPreKeying;
   if (Apart() && !strikes) other_hand->At(frame.time_s, &others_);
   PlayedKeys played{};
+  // With the whole hand kept clear, a finger's key is no longer its own once let go
+  // (KeyPoseOptions::release_extra_m).
   MarkPlayed(
-      frame, [&](FingerRole role) { return Dropped(drop, role); }, &played);
+      frame,
+      [&](FingerRole role) {
+        return Dropped(drop, role) || (options_.hand_clearance && role == FingerRole::kReleased);
+      },
+      &played);
   IkResult free = Ik(targets, q0);
   pose.iterations = free.iterations;
   // The clearance active set. Pinning a pad at a point keeps it where it was, and usually
@@ -341,20 +347,20 @@ double PoseSolver::WorstEntry(const KeyFrame& fa, const KeyPose& a, const KeyFra
       travel = std::max(travel, (data_.p_KP[f] - pads_b[f]).norm());
     n = std::max(n, std::min(64, static_cast<int>(travel / options_.check_travel_m)));
   }
-  // Each finger may enter the keys it plays in either frame. The capsules clear at both ends
-  // must stay clear in between (interval_slack_m); one left inside at either end (a playing
-  // finger, the palm: ClearHand does not move those) may be in between as deep as at the deeper
-  // end, no deeper. Frames with skin in an unplayed key (scene_frame_test), with the capsules
-  // inside at an end unchecked → held: Für Elise 119 → 114, K. 545 99 → 92, the chords 481 →
-  // 481, the scale 7 → 3, the thumb-under study 26 → 21.
+  // Each finger may enter the keys it plays in either frame (not one it has let go). The
+  // capsules clear at both ends must stay clear in between (interval_slack_m); one left inside
+  // at either end (a playing finger, the palm: ClearHand does not move those) may be in between
+  // as deep as at the deeper end, no deeper. Frames with skin in an unplayed key
+  // (scene_frame_test), with the capsules inside at an end unchecked → held: Für Elise 119 → 114,
+  // K. 545 99 → 92, the chords 481 → 481, the scale 7 → 3, the thumb-under study 26 → 21.
   PlayedKeys played{};
   const int capsules = static_cast<int>(clearance_.capsules().size());
   PH_CHECK(capsules <= 32);
   std::array<double, 32> allowed{};
   if (options_.hand_clearance) {
-    const auto kept = [](FingerRole) { return false; };
-    MarkPlayed(fa, kept, &played);
-    MarkPlayed(fb, kept, &played);
+    const auto let_go = [](FingerRole role) { return role == FingerRole::kReleased; };
+    MarkPlayed(fa, let_go, &played);
+    MarkPlayed(fb, let_go, &played);
     for (const JointVector* q : {&a.q, &b.q}) {
       ForwardKinematics(model_, *q, &data_);
       for (int c = 0; c < capsules; ++c)
@@ -563,6 +569,9 @@ std::vector<KeyPose> SolveKeyPoses(const ArmModel& model, const Keyboard& keyboa
   let_go.fill(-1);
   for (size_t i = 0; i < frames->size(); ++i) {
     KeyFrame frame = (*frames)[i];
+    if (options.hand_clearance)
+      for (FingerTarget& target : frame.fingers)
+        if (target.role == FingerRole::kReleased) target.p_KF.y() += options.release_extra_m;
     solver.reseedable = 0;
     for (int f = 0; f < kNumFingers; ++f) {
       const auto free_in = [&](size_t k) {

@@ -68,6 +68,18 @@ struct KeyPoseOptions {
   // the scale 9 → 7, the chords and the thumb-under study unchanged). Only with hand_clearance
   // or finger_shape (without them the paper's method is left alone); 0 turns it off.
   double lift_max_arm_change_rad = 0.35;
+  // With hand_clearance, a finger that has let its key go no longer counts that key as its own
+  // (the scene's test allows its skin there 0.1 s after the release), and its release-lift pad
+  // goes this much higher than KeyFrameOptions::over_m, so that the skin can leave the key: a
+  // thumb lies on its side, lower than its pad. K. 545's left hand rested 0.9 s between two
+  // E3 + C4 chords with its thumb 3 mm inside C4 (the key it had let go was its own to the
+  // solver) and its little finger in E3. Frames with skin in an unplayed key over five shoulder
+  // offsets (scene_contact_noise), 0 → 5 mm: K. 545 88.8 → 43.8 (free fingers 60.4 → 14.8), the
+  // thumb-under study 16.6 → 2.8, the scale 7.0 → 4.4, the chords 480 → 480, Für Elise 54.0 →
+  // 56.8, but its arm snaps 18.2 → 29.4 (K. 545 67.4 → 54.0). 4 mm: Für Elise 53.0 (snaps
+  // 32.4), K. 545 49.2; 6 mm: 56.4 (18.4), 45.2, but a free finger pressed F#4 (K. 545, C b);
+  // 7 mm: 71.6, 43.2. The key no longer its own without the higher lift: Für Elise 71 (offset 0).
+  double release_extra_m = 0.005;
   // In-between frames only guard the path: their iterations stop at this step, rad
   // (IkOptions::step_tolerance_rad for the key frames themselves).
   double in_between_step_tolerance_rad = 1e-3;

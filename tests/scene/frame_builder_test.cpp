@@ -643,14 +643,18 @@ TEST_P(FrameBuilderTest, PadsTrackTheModelAndKeysOnlyMoveWhenPlayed) {
   // 21.8 → 18.2), K. 545 95.0 → 88.8 (72–101; free 63.4 → 60.4 frames, arm snaps 72.6 → 67.4,
   // but its free fingers' deepest 5.2 → 7.8 mm: 8.0 mm in three of five, the left index in A3
   // while the thumb strikes C4 again at 10.9 s), the chords 479 → 480, the scale 6.2 → 7.0
-  // (deepest 6.1 → 6.5 mm), the thumb-under study 16.8 → 16.6. The bounds are the offset 0,
-  // where K. 545 went 78 → 92 frames (its lowest of five before; 88.8 is its mean now).
+  // (deepest 6.1 → 6.5 mm), the thumb-under study 16.8 → 16.6. A finger's key no longer its own
+  // once let go, and its release point 5 mm higher (KeyPoseOptions::release_extra_m; a hand at
+  // rest kept its skin in the keys it had let go), over five offsets: K. 545 88.8 → 43.8 frames
+  // (40–53; free fingers 60.4 → 14.8, deepest 7.8 → 4.1 mm), the thumb-under study 16.6 → 2.8
+  // (free 13 → 1.2), the scale 7.0 → 4.4 (but deepest 6.5 → 7.3 mm), the chords 480, and Für
+  // Elise 54.0 → 56.8 (54–59; free 2.0 → 3.2). The bounds are the offset 0.
   const std::map<std::string, ContactBound> bounds = {
-      {"fur_elise", {52, 9.9, 2, 4.0, 74}},           // of 1260 frames
-      {"k545_opening", {92, 18.9, 68, 8.1, 6}},       // of 660
+      {"fur_elise", {57, 9.9, 3, 4.0, 74}},           // of 1260 frames
+      {"k545_opening", {41, 18.9, 15, 4.2, 6}},       // of 660
       {"chord_progression", {480, 15.6, 0, 0.0, 0}},  // of 499
-      {"c_major_scale", {7, 6.3, 2, 3.8, 0}},         // of 347
-      {"thumb_under", {17, 4.9, 13, 4.9, 0}},         // of 379
+      {"c_major_scale", {5, 7.4, 1, 2.1, 0}},         // of 347
+      {"thumb_under", {3, 4.9, 1, 4.9, 0}},           // of 379
   };
   const ContactBound& bound = bounds.at(GetParam());
   EXPECT_LE(static_cast<int>(frames_with_contact.size()), bound.frames);

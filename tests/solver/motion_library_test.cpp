@@ -130,13 +130,17 @@ INSTANTIATE_TEST_SUITE_P(
                       // playing_tail_J): C a 15 → 10 and 31 → 27; C b Für Elise 17 → 19, K. 545
                       // 72 → 66, the chords 11 → 12 (over five shoulder offsets, as
                       // scene_contact_noise prints them, C b Für Elise 21.8 → 18.2, K. 545 72.6
-                      // → 67.4, the chords 11.2 → 12.4).
-                      PatternCase{"fur_elise.musicxml", IkMethod::kPrior, false, true, 10},
-                      PatternCase{"fur_elise.musicxml", IkMethod::kPrior, true, true, 19},
-                      PatternCase{"k545_opening.musicxml", IkMethod::kPrior, false, true, 27},
-                      PatternCase{"k545_opening.musicxml", IkMethod::kPrior, true, true, 66},
-                      PatternCase{"chord_progression.musicxml", IkMethod::kPrior, true, true, 12},
-                      PatternCase{"thumb_under.musicxml", IkMethod::kPrior, true, true, 8}),
+                      // → 67.4, the chords 11.2 → 12.4). A finger's key no longer its own once
+                      // let go, its release point 5 mm higher (KeyPoseOptions::
+                      // release_extra_m): C a Für Elise 10 → 23 (worse), K. 545 27 → 21; C b
+                      // Für Elise 19 → 29 (worse; over five offsets 18.2 → 29.4), K. 545 66 →
+                      // 53 (67.4 → 54.0), the chords 12 → 13, the thumb-under study 8 → 9.
+                      PatternCase{"fur_elise.musicxml", IkMethod::kPrior, false, true, 23},
+                      PatternCase{"fur_elise.musicxml", IkMethod::kPrior, true, true, 29},
+                      PatternCase{"k545_opening.musicxml", IkMethod::kPrior, false, true, 21},
+                      PatternCase{"k545_opening.musicxml", IkMethod::kPrior, true, true, 53},
+                      PatternCase{"chord_progression.musicxml", IkMethod::kPrior, true, true, 13},
+                      PatternCase{"thumb_under.musicxml", IkMethod::kPrior, true, true, 9}),
     PatternName);
 
 // The full corpus Für Elise and K. 545 first movement (automatic fingering), the eight
