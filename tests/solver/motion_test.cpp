@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <string>
 #include <utility>
 #include <vector>
@@ -189,6 +190,49 @@ TEST(KeyPosesTest, FreePadsAreKeptAboveTheKeys) {
         EXPECT_LT((pad - frames[i].fingers[f].p_KF).norm(), o.ik.tolerance_m);
       }
     }
+  }
+}
+
+// With the whole hand kept clear, a finger that has let its key go lifts its pad
+// release_extra_m higher than over_m, and its skin must leave that key: the key is no longer its
+// own (a thumb lies on its side, lower than its pad).
+TEST(KeyPosesTest, AReleasedFingerLeavesItsKey) {
+  const ArmModel model(ArmModelOptions{}, Side::kRight);
+  const Keyboard& kb = DefaultKeyboard();
+  const HandClearance clearance(model, kb);
+  scores::Performance p;
+  p.notes = {MakeNote(60, 0.2, 0.6, 1), MakeNote(72, 0.2, 0.6, 5)};
+  const KeyFrameOptions frame_options;
+  for (double extra : {0.0, 0.005}) {
+    std::vector<KeyFrame> frames = PlanKeyFrames(p, Hand::kRight, kb, frame_options);
+    KeyPoseOptions o;
+    o.hand_clearance = true;
+    o.finger_shape = true;
+    o.release_extra_m = extra;
+    const std::vector<KeyPose> poses = SolveKeyPoses(model, kb, &frames, model.q_b(), o);
+    ASSERT_EQ(poses.size(), frames.size());
+    int released = 0;
+    for (std::size_t i = 0; i < poses.size(); ++i) {
+      const FingerTarget& thumb = frames[i].fingers[0];
+      if (thumb.role != FingerRole::kReleased) continue;
+      ++released;
+      ASSERT_EQ(poses[i].status, IkStatus::kConverged);
+      ArmData data;
+      ForwardKinematics(model, poses[i].q, &data);
+      const Eigen::Vector3d top = kb.StrikePoint(60, StrikeContext{.finger = 1});
+      EXPECT_NEAR(thumb.p_KF.y(), top.y() + frame_options.over_m + extra, 1e-12);
+      EXPECT_LT((data.p_KP[0] - thumb.p_KF).norm(), o.ik.tolerance_m);
+      // No key is the hand's own here: every capsule is out of C4 and C5 as of any other key.
+      int index = -1;
+      const double deepest = clearance.Deepest(data, PlayedKeys{}, 0.0, &index);
+      std::printf("release extra %.1f mm: the hand's deepest capsule %.2f mm (part %d)\n",
+                  1e3 * extra, 1e3 * deepest,
+                  index < 0 ? -1 : static_cast<int>(clearance.capsules()[index].part));
+      if (extra > 0) {
+        EXPECT_LE(deepest, o.clearance.tolerance_m) << "at " << frames[i].time_s;
+      }
+    }
+    EXPECT_EQ(released, 1);
   }
 }
 
