@@ -222,7 +222,8 @@ TEST(KeyPosesTest, AReleasedFingerLeavesItsKey) {
       const Eigen::Vector3d top = kb.StrikePoint(60, StrikeContext{.finger = 1});
       EXPECT_NEAR(thumb.p_KF.y(), top.y() + frame_options.over_m + extra, 1e-12);
       EXPECT_LT((data.p_KP[0] - thumb.p_KF).norm(), o.ik.tolerance_m);
-      // No key is the hand's own here: every capsule is out of C4 and C5 as of any other key.
+      // The little finger lets C5 go at the same frame, so no key is the hand's own there:
+      // every capsule must be out of every key.
       int index = -1;
       const double deepest = clearance.Deepest(data, PlayedKeys{}, 0.0, &index);
       std::printf("release extra %.1f mm: the hand's deepest capsule %.2f mm (part %d)\n",
