@@ -34,8 +34,8 @@ struct CapsuleSkin {
 // Per digit (thumb, index..little) its three segments from the hand out.
 constexpr CapsuleSkin kDigitSkin[5][3] = {
     {{0.0176, -0.0190, 0.1042, 0.1020},
-     {-0.0029, -0.0056, 0.0700, 0.0648},
-     {0.0001, 0.0066, 0.0674, 0.0506}},  // thumb
+     {-0.0053, -0.0026, 0.0553, 0.0488},
+     {0.0000, 0.0053, 0.0468, 0.0312}},  // thumb (its phalanges: the middle of three, kThumbAcross)
     {{0.0022, -0.0007, 0.0774, 0.0600},
      {-0.0001, -0.0010, 0.0568, 0.0526},
      {0.0000, 0.0052, 0.0547, 0.0367}},  // index
@@ -49,6 +49,20 @@ constexpr CapsuleSkin kDigitSkin[5][3] = {
      {0.0000, -0.0019, 0.0484, 0.0474},
      {0.0000, 0.0055, 0.0484, 0.0319}},  // little
 };
+// The thumb's phalanges are flat: 25 mm wide at the IP but 15 mm thick (dorsal to palmar), and a
+// pressing thumb lies on its side, its thickness across the key. One round capsule around each
+// (radii 13.3 and 12.8 mm at their heads) is wider than half a white key (11.75 mm from the
+// centre to the next key), so no pose held a thumb on a white key between two others clear of
+// them: the chord's hand stayed splayed over the keys (480 of 499 frames with skin in unplayed
+// keys). Each is three parallel capsules across its width (local Y), this far apart, with the
+// radii fitted to the rest skin (ClearanceCapsulesHoldTheRestSkin) around them: a section 25.8 mm
+// wide and 17.8 mm thick at the IP. Over five shoulder offsets (scene_contact_noise, with
+// ClearanceOptions::stall_iterations 5) the frames with skin in unplayed keys went: the chords
+// 480 -> 362, the scale 4.4 -> 1.0, the thumb-under study 2.8 -> 0.2, but Für Elise 56.8 -> 63.6
+// and K. 545 43.8 -> 49.6 (single frames of a finger beside its key just before it lets go). The
+// arm snaps: the chords 12.6 -> 11.2, Für Elise 29.4 -> 26.6, the thumb-under study 8.6 -> 4.8,
+// K. 545 54.0 -> 55.0, the scale 1.8 -> 3.8.
+constexpr double kThumbAcross = 0.0211;
 // The thenar eminence around the thumb's metacarpal, beside its own capsule (the metacarpal's
 // frame; the muscle reaches across toward the palm).
 constexpr CapsuleSkin kThenarSkin[2] = {{-0.0610, -0.0632, 0.0016, 0.1627},
@@ -211,6 +225,17 @@ std::vector<ClearanceCapsule> ClearanceCapsules(const ArmModel& model) {
   }
   const Eigen::Vector3d wrist = model.joint(kWristFlexion).p_PJ;
   add(kForearmPronation, kForearmHead * wrist, wrist, kForearmSkin, ClearancePart::kForearm, 0);
+  // The thumb phalanges' outer two capsules (kThumbAcross), last, so that a digit's first three
+  // stay at 3 (finger − 1) + segment.
+  for (int s = 1; s < 3; ++s)
+    for (const double side : {-1.0, 1.0}) {
+      ClearanceCapsule c = capsules[s];
+      const Eigen::Vector3d across(0, side * kThumbAcross * hl, 0);
+      c.head_J += across;
+      c.tail_J += across;
+      c.playing_tail_J += across;
+      capsules.push_back(c);
+    }
   return capsules;
 }
 

@@ -51,8 +51,9 @@ struct ClearanceCapsule {
 
 // The capsules of `model`'s hand: three per digit (the thumb's metacarpal, proximal and distal
 // phalanges; the long fingers' three phalanges; index 3 d + s), two more around the thumb's
-// metacarpal for the thenar eminence, four along the palm's metacarpals and the forearm's last
-// part at the wrist (22). The palm's and the forearm's hold their palmar half only: the back of
+// metacarpal for the thenar eminence, four along the palm's metacarpals, the forearm's last
+// part at the wrist, and last two beside each of the thumb's phalanges, whose skin is flat (26).
+// The palm's and the forearm's hold their palmar half only: the back of
 // a pronated hand faces up at the keys. The skin radii are ratios of hand length measured from the
 // scene's rest mesh (scene/sdf_body.*): the one table of them is in hand_clearance.cpp.
 std::vector<ClearanceCapsule> ClearanceCapsules(const ArmModel& model);
@@ -97,8 +98,11 @@ struct ClearanceOptions {
   // both hands on E5 and D#5 in turn) had the hands inside each other.
   bool hands_apart = true;
   double hands_margin_m = 0.002;
+  // The step gives up when its deepest violation has not shrunk by a tenth in stall_iterations.
+  // The thumb's side-by-side capsules (hand_clearance.cpp, kThumbAcross) can hold it level
+  // for four before it falls again (ClearLiftsTheHandAndKeepsThePressingPad: cleared at 25).
   int max_iterations = 30;
-  int stall_iterations = 4;
+  int stall_iterations = 5;
   double max_step_rad = 0.15;
 };
 

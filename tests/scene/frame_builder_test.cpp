@@ -202,7 +202,9 @@ TEST(ClearanceCapsules, HoldTheRestSkin) {
 // frame's pose, and the digits' against their playing tips too. The thenar's skin, blended
 // between the palm and the thumb's CMC, goes up to 1.6 mm outside (measured over the bundled
 // excerpts: 1.1 mm in the chords, 1.4 mm in Für Elise), 0.6 mm past the solver's margin
-// (ClearanceOptions::margin_m); the digits' stay inside.
+// (ClearanceOptions::margin_m). The digits' stay inside but for the thumb's proximal phalanx,
+// whose three flat capsules (solver/hand_clearance.cpp, kThumbAcross) hold its rest skin within
+// 0.3 mm: flexed at 9.83 s, its skin goes 0.51 mm outside them, within the margin.
 TEST(ClearanceCapsules, HoldThePosedSkin) {
   const auto piece = LoadPiece("thumb_under");
   const solver::Keyboard& keyboard = solver::DefaultKeyboard();
@@ -261,7 +263,7 @@ TEST(ClearanceCapsules, HoldThePosedSkin) {
       "(the playing tips), %.2f mm (the thenar)\n",
       checked, 1e3 * digits, 1e3 * tips, 1e3 * thenar);
   EXPECT_GT(checked, 1000000);
-  EXPECT_LE(digits, 0.0);
+  EXPECT_LE(digits, 0.0006);
   EXPECT_LE(tips, 0.0);
   EXPECT_LE(thenar, 0.0017);
 }
@@ -648,13 +650,18 @@ TEST_P(FrameBuilderTest, PadsTrackTheModelAndKeysOnlyMoveWhenPlayed) {
   // rest kept its skin in the keys it had let go), over five offsets: K. 545 88.8 → 43.8 frames
   // (40–53; free fingers 60.4 → 14.8, deepest 7.8 → 4.1 mm), the thumb-under study 16.6 → 2.8
   // (free 13 → 1.2), the scale 7.0 → 4.4 (but deepest 6.5 → 7.3 mm), the chords 480, and Für
-  // Elise 54.0 → 56.8 (54–59; free 2.0 → 3.2). The bounds are the offset 0.
+  // Elise 54.0 → 56.8 (54–59; free 2.0 → 3.2). The thumb's phalanges three flat capsules side by
+  // side, not one round one (solver/hand_clearance.cpp, kThumbAcross; a thumb on a white key
+  // between two others could not be cleared), over five offsets: the chords 480 → 362 frames,
+  // the scale 4.4 → 1.0, the thumb-under study 2.8 → 0.2, but Für Elise 56.8 → 63.6 (the left
+  // index's DIP in F3 a frame before it lets E3 go, 8 times) and K. 545 43.8 → 49.6 (free
+  // fingers 14.8 → 19.4, deepest 4.1 → 6.6 mm). The bounds are the offset 0.
   const std::map<std::string, ContactBound> bounds = {
-      {"fur_elise", {57, 9.9, 3, 4.0, 74}},           // of 1260 frames
-      {"k545_opening", {41, 18.9, 15, 4.2, 6}},       // of 660
-      {"chord_progression", {480, 15.6, 0, 0.0, 0}},  // of 499
-      {"c_major_scale", {5, 7.4, 1, 2.1, 0}},         // of 347
-      {"thumb_under", {3, 4.9, 1, 4.9, 0}},           // of 379
+      {"fur_elise", {63, 9.9, 3, 4.6, 74}},           // of 1260 frames
+      {"k545_opening", {52, 19.2, 20, 6.6, 6}},       // of 660
+      {"chord_progression", {361, 15.6, 0, 0.0, 0}},  // of 499
+      {"c_major_scale", {1, 3.7, 0, 0.0, 0}},         // of 347
+      {"thumb_under", {1, 2.8, 1, 2.8, 0}},           // of 379
   };
   const ContactBound& bound = bounds.at(GetParam());
   EXPECT_LE(static_cast<int>(frames_with_contact.size()), bound.frames);

@@ -60,7 +60,8 @@ int PressWhiteKeyUnder(const Keyboard& keyboard, const Eigen::Vector3d& pad, dou
 TEST(HandClearance, CapsulesCoverEveryDigitThePalmAndTheWrist) {
   const ArmModel model({}, Side::kRight);
   const std::vector<ClearanceCapsule> capsules = ClearanceCapsules(model);
-  ASSERT_EQ(capsules.size(), 22u);  // 5 digits × 3, 2 thenar, 4 along the palm, 1 at the wrist
+  // 5 digits × 3, 2 thenar, 4 along the palm, 1 at the wrist, 2 beside each thumb phalanx.
+  ASSERT_EQ(capsules.size(), 26u);
   for (const ClearanceCapsule& c : capsules) {
     // The thenar's first capsule starts as a point at the CMC; the widest is the forearm.
     EXPECT_GT(c.head_radius_m, 0.0);

@@ -134,13 +134,17 @@ INSTANTIATE_TEST_SUITE_P(
                       // let go, its release point 5 mm higher (KeyPoseOptions::
                       // release_extra_m): C a Für Elise 10 → 23 (worse), K. 545 27 → 21; C b
                       // Für Elise 19 → 29 (worse; over five offsets 18.2 → 29.4), K. 545 66 →
-                      // 53 (67.4 → 54.0), the chords 12 → 13, the thumb-under study 8 → 9.
-                      PatternCase{"fur_elise.musicxml", IkMethod::kPrior, false, true, 23},
-                      PatternCase{"fur_elise.musicxml", IkMethod::kPrior, true, true, 29},
-                      PatternCase{"k545_opening.musicxml", IkMethod::kPrior, false, true, 21},
-                      PatternCase{"k545_opening.musicxml", IkMethod::kPrior, true, true, 53},
-                      PatternCase{"chord_progression.musicxml", IkMethod::kPrior, true, true, 13},
-                      PatternCase{"thumb_under.musicxml", IkMethod::kPrior, true, true, 9}),
+                      // 53 (67.4 → 54.0), the chords 12 → 13, the thumb-under study 8 → 9. The
+                      // thumb's phalanges three flat capsules (hand_clearance.cpp, kThumbAcross):
+                      // C a Für Elise 23 → 11, K. 545 21 → 19; C b Für Elise 29 → 25 (over five
+                      // offsets 29.4 → 26.6), K. 545 53 → 56 (worse; 54.0 → 55.0), the chords
+                      // 13 → 11, the thumb-under study 9 → 5.
+                      PatternCase{"fur_elise.musicxml", IkMethod::kPrior, false, true, 11},
+                      PatternCase{"fur_elise.musicxml", IkMethod::kPrior, true, true, 25},
+                      PatternCase{"k545_opening.musicxml", IkMethod::kPrior, false, true, 19},
+                      PatternCase{"k545_opening.musicxml", IkMethod::kPrior, true, true, 56},
+                      PatternCase{"chord_progression.musicxml", IkMethod::kPrior, true, true, 11},
+                      PatternCase{"thumb_under.musicxml", IkMethod::kPrior, true, true, 5}),
     PatternName);
 
 // The full corpus Für Elise and K. 545 first movement (automatic fingering), the eight
