@@ -53,9 +53,9 @@ struct ClearanceCapsule {
 // phalanges; the long fingers' three phalanges; index 3 d + s), two more around the thumb's
 // metacarpal for the thenar eminence, four along the palm's metacarpals, the forearm's last
 // part at the wrist, and last two beside each of the thumb's phalanges, whose skin is flat (26).
-// The palm's and the forearm's hold their palmar half only: the back of
-// a pronated hand faces up at the keys. The skin radii are ratios of hand length measured from the
-// scene's rest mesh (scene/sdf_body.*): the one table of them is in hand_clearance.cpp.
+// The palm's and the forearm's hold their palmar half only: the back of a pronated hand faces up
+// at the keys. The skin radii are ratios of hand length measured from the scene's rest mesh
+// (scene/sdf_body.*): the one table of them is in hand_clearance.cpp.
 std::vector<ClearanceCapsule> ClearanceCapsules(const ArmModel& model);
 
 // Keys a hand may enter at a moment: per key (index pitch − 21), bit f set when finger f + 1
