@@ -10,6 +10,8 @@ namespace {
 
 // Notes of the same hand this close in onset shape the hand around the black keys.
 constexpr double kContextWindowS = 0.25;
+// Notes of the same hand struck this close together are one chord (StrikeContext).
+constexpr double kChordWindowS = 0.010;
 
 bool Playable(const scores::Note& n) {
   return n.finger && *n.finger >= 1 && *n.finger <= 5 && Keyboard::HasKey(n.pitch);
@@ -83,18 +85,22 @@ std::vector<Eigen::Vector3d> StrikePoints(const scores::Performance& performance
                                           const Keyboard& keyboard) {
   const std::vector<scores::Note>& notes = performance.notes;
   std::vector<Eigen::Vector3d> points(notes.size(), Eigen::Vector3d::Zero());
-  std::vector<int> neighbours;
+  std::vector<int> neighbours, chord;
   std::size_t first = 0;  // notes are sorted by onset: a sliding window
   for (std::size_t i = 0; i < notes.size(); ++i) {
     if (!Playable(notes[i])) continue;
     while (notes[first].onset_s < notes[i].onset_s - kContextWindowS)
       ++first;
     neighbours.clear();
+    chord.clear();
     for (std::size_t j = first; j < notes.size(); ++j) {
       if (notes[j].onset_s > notes[i].onset_s + kContextWindowS) break;
-      if (j != i && notes[j].hand == notes[i].hand) neighbours.push_back(notes[j].pitch);
+      if (j == i || notes[j].hand != notes[i].hand) continue;
+      neighbours.push_back(notes[j].pitch);
+      if (std::abs(notes[j].onset_s - notes[i].onset_s) <= kChordWindowS)
+        chord.push_back(notes[j].pitch);
     }
-    points[i] = keyboard.StrikePoint(notes[i].pitch, {*notes[i].finger, neighbours});
+    points[i] = keyboard.StrikePoint(notes[i].pitch, {*notes[i].finger, neighbours, chord});
   }
   return points;
 }

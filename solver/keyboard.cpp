@@ -23,6 +23,18 @@ constexpr double kWhiteStrikeFive = 0.025;
 constexpr double kWhiteStrikeThumb = 0.020;
 constexpr double kWhiteStrikeThumbIn = 0.045;  // thumb while the hand is among the black keys
 constexpr double kWhiteStrikeBackIn = 0.012;   // behind the black keys' front ends
+// The thumb and the little finger of a chord spanning an octave (StrikeContext::chord_pitches).
+// Spread over an octave, the short thumb lies 60–75 mm behind the little finger's pad along the
+// hand, so with both struck about as deep the hand yawed 20° toward the little finger: the wrist
+// at its ulnar limit, the elbow drawn in across the body (shoulder abduction −15°), and with it
+// the palm rolled 50° toward the little finger although the forearm's pronation was at its limit.
+// The flexed fingers then leant into the keys beside their own (the chords' right middle DIP
+// 9 mm inside A4 through C-E-G-C). With the thumb at the front edge and the little finger as deep
+// as the long fingers the hand stays square to the keys. Over five shoulder offsets
+// (scene_contact_noise) the chords' frames with skin in unplayed keys went 362 -> 93.6; with the
+// thumb 10 mm in they stayed at 323, with the thumb 20 mm in and the little finger 30 mm at 365.
+constexpr double kWhiteStrikeThumbOctave = 0.005;
+constexpr double kWhiteStrikeFiveOctave = 0.030;
 // A finger too wide for a white key's back part strikes this far in front of the black keys'
 // front ends: the fingertip reaches 5–7 mm past the pad, and the pressed key tilts it back.
 constexpr double kWhiteStrikeBeforeBlack = 0.010;
@@ -163,9 +175,22 @@ Eigen::Vector3d Keyboard::StrikePoint(int pitch, const StrikeContext& context) c
     return {k.centre_x, k.top_y,
             std::min(k.front_z - kWhiteStrikeLong, black_front_z + kWhiteStrikeBeforeBlack)};
   }
+  int lowest = pitch, highest = pitch;
+  for (const int p : context.chord_pitches) {
+    lowest = std::min(lowest, p);
+    highest = std::max(highest, p);
+  }
+  // Three notes or more: a two-note octave leaves the fingers between free to rise, and moving
+  // its thumb and little finger put the next pose of the corpus sonata facile's left arm (after
+  // its G2-G3 octaves, D4-A4-C5 at the arm's reach, method C b) 0.5 mm out of reach.
+  const bool octave =
+      context.chord_pitches.size() >= 2 && highest - lowest >= options_.stretch_semitones;
   double depth = kWhiteStrikeLong;
-  if (finger == 1) depth = in_among_black ? kWhiteStrikeThumbIn : kWhiteStrikeThumb;
-  if (finger == 5) depth = kWhiteStrikeFive;
+  if (finger == 1) {
+    depth = in_among_black ? kWhiteStrikeThumbIn
+                           : (octave ? kWhiteStrikeThumbOctave : kWhiteStrikeThumb);
+  }
+  if (finger == 5) depth = octave ? kWhiteStrikeFiveOctave : kWhiteStrikeFive;
   return {k.centre_x, k.top_y, k.front_z - depth};
 }
 

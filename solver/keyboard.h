@@ -93,6 +93,11 @@ struct StrikeContext {
   // A black key among them within a fifth (7 semitones) puts the hand "in" among the black
   // keys, and its long fingers strike white keys on their narrow back part.
   std::span<const int> neighbour_pitches = {};
+  // The other pitches the same hand strikes together with this note (its chord). A chord of three
+  // notes or more that spans stretch_semitones or more is an octave stretch: its thumb and
+  // little finger strike white keys where a hand spread over an octave reaches them
+  // (StrikePoint).
+  std::span<const int> chord_pitches = {};
 };
 
 // The immutable layout of the 88 keys, A0 (MIDI 21) to C8 (MIDI 108). x = 0 is the left edge of
@@ -112,7 +117,9 @@ class Keyboard {
   //  black key: on the centre line, 15 mm behind its front end for fingers 2–4, 10 mm for the
   //    shorter thumb and little finger (anatomy.md: 10–20 mm);
   //  white key, no black key near (see StrikeContext): on the front part's centre line, 30 mm
-  //    behind the front edge for fingers 2–4, 25 mm for 5, 20 mm for the thumb;
+  //    behind the front edge for fingers 2–4, 25 mm for 5, 20 mm for the thumb; in a chord of
+  //    three notes or more spanning an octave (stretch_semitones), 5 mm for the thumb and 30 mm
+  //    for 5;
   //  white key among black keys: fingers 2–5 on the back part's centre line, 12 mm behind the
   //    black keys' front ends (the hand reaches in), when that back part is at least
   //    finger_width_m + 2 gaps wide (always with the default 0) and the hand is not stretched

@@ -189,6 +189,38 @@ TEST(KeyboardTest, StrikePointsLieOnTheirKeysTop) {
   EXPECT_NEAR(kb.StrikePoint(61, {1, none}).z(), kb.key(61).front_z - 0.010, kTol);
 }
 
+TEST(KeyboardTest, AnOctaveChordsThumbStrikesAtTheFrontAndItsLittleFingerDeeper) {
+  const Keyboard kb;
+  // C4-E4-G4-C5 with 1-2-3-5: the thumb 5 mm behind C4's front edge, the little finger on C5
+  // 30 mm, as deep as the long fingers (whose strike stays 30 mm).
+  const std::vector<int> above_c4 = {64, 67, 72}, below_c5 = {60, 64, 67};
+  const Eigen::Vector3d thumb = kb.StrikePoint(60, {1, above_c4, above_c4});
+  const Eigen::Vector3d little = kb.StrikePoint(72, {5, below_c5, below_c5});
+  EXPECT_NEAR(thumb.z(), -0.005, kTol);
+  EXPECT_NEAR(thumb.x(), kb.key(60).centre_x, kTol);
+  EXPECT_TRUE(kb.key(60).ContainsTop(thumb.x(), thumb.z()));
+  EXPECT_NEAR(little.z(), -0.030, kTol);
+  const std::vector<int> around_g4 = {60, 64, 72};
+  EXPECT_NEAR(kb.StrikePoint(67, {3, around_g4, around_g4}).z(), -0.030, kTol);
+  // Within a seventh (C4-E4-G4-B4) they strike as without a chord: 20 and 25 mm in.
+  const std::vector<int> seventh = {64, 67, 71};
+  EXPECT_NEAR(kb.StrikePoint(60, {1, seventh, seventh}).z(), -0.020, kTol);
+  const std::vector<int> below_b4 = {60, 64, 67};
+  EXPECT_NEAR(kb.StrikePoint(71, {5, below_b4, below_b4}).z(), -0.025, kTol);
+  // A bare octave (C4-C5) moves neither: the fingers between are free to rise.
+  const std::vector<int> c5 = {72}, c4 = {60};
+  EXPECT_NEAR(kb.StrikePoint(60, {1, c5, c5}).z(), -0.020, kTol);
+  EXPECT_NEAR(kb.StrikePoint(72, {5, c4, c4}).z(), -0.025, kTol);
+  // The chord decides, not the neighbours in time: C5 a moment later leaves the thumb 20 mm in.
+  const std::vector<int> third_and_fifth = {64, 67};
+  EXPECT_NEAR(kb.StrikePoint(60, {1, above_c4, third_and_fifth}).z(), -0.020, kTol);
+  // A thumb among black keys stays in front of them, octave or not (E4 under D#4 and F#4).
+  const std::vector<int> black_octave = {63, 66, 76};
+  EXPECT_NEAR(kb.StrikePoint(64, {1, black_octave, black_octave}).z(),
+              kb.StrikePoint(64, {1, black_octave, {}}).z(), kTol);
+  EXPECT_LT(kb.StrikePoint(64, {1, black_octave, black_octave}).z(), kb.key(64).notch_z + 0.01);
+}
+
 TEST(KeyboardTest, DipsRotateAboutTheHinge) {
   const Keyboard kb;
   for (int pitch : {21, 60, 61, 108}) {

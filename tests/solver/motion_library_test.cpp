@@ -138,12 +138,14 @@ INSTANTIATE_TEST_SUITE_P(
                       // thumb's phalanges three flat capsules (hand_clearance.cpp, kThumbAcross):
                       // C a Für Elise 23 → 11, K. 545 21 → 19; C b Für Elise 29 → 25 (over five
                       // offsets 29.4 → 26.6), K. 545 53 → 56 (worse; 54.0 → 55.0), the chords
-                      // 13 → 11, the thumb-under study 9 → 5.
+                      // 13 → 11, the thumb-under study 9 → 5. An octave chord's thumb at the
+                      // front of its key and its little finger 30 mm in (Keyboard::StrikePoint):
+                      // the chords 11 → 13 (worse; over five offsets 11.2 → 13.0).
                       PatternCase{"fur_elise.musicxml", IkMethod::kPrior, false, true, 11},
                       PatternCase{"fur_elise.musicxml", IkMethod::kPrior, true, true, 25},
                       PatternCase{"k545_opening.musicxml", IkMethod::kPrior, false, true, 19},
                       PatternCase{"k545_opening.musicxml", IkMethod::kPrior, true, true, 56},
-                      PatternCase{"chord_progression.musicxml", IkMethod::kPrior, true, true, 11},
+                      PatternCase{"chord_progression.musicxml", IkMethod::kPrior, true, true, 13},
                       PatternCase{"thumb_under.musicxml", IkMethod::kPrior, true, true, 5}),
     PatternName);
 

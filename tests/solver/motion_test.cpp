@@ -63,6 +63,26 @@ TEST(KeyFramesTest, OneNoteGroupB) {
   EXPECT_TRUE(PlanKeyFrames(p, Hand::kLeft, kb, o).empty());
 }
 
+TEST(KeyFramesTest, StrikePointsTellAnOctaveChordFromAnArpeggio) {
+  // C4, G4 and C5 struck together (1, 3, 5) are an octave chord: the thumb at the front of C4,
+  // the little finger 30 mm in. The same notes 50 ms apart are not a chord: 20 and 25 mm.
+  const Keyboard& kb = DefaultKeyboard();
+  scores::Performance chord, arpeggio;
+  chord.notes = {MakeNote(60, 1.0, 1.5, 1), MakeNote(67, 1.0, 1.5, 3), MakeNote(72, 1.005, 1.5, 5)};
+  arpeggio.notes = {MakeNote(60, 1.0, 1.5, 1), MakeNote(67, 1.05, 1.5, 3),
+                    MakeNote(72, 1.1, 1.5, 5)};
+  const std::vector<Eigen::Vector3d> together = StrikePoints(chord, kb);
+  const std::vector<Eigen::Vector3d> apart = StrikePoints(arpeggio, kb);
+  EXPECT_NEAR(together[0].z(), -0.005, 1e-12);
+  EXPECT_NEAR(together[1].z(), -0.030, 1e-12);
+  EXPECT_NEAR(together[2].z(), -0.030, 1e-12);
+  EXPECT_NEAR(apart[0].z(), -0.020, 1e-12);
+  EXPECT_NEAR(apart[2].z(), -0.025, 1e-12);
+  // A chord is one hand's: with the left hand's C5 the right hand's C4-G4 is a fifth.
+  chord.notes[2].hand = Hand::kLeft;
+  EXPECT_NEAR(StrikePoints(chord, kb)[0].z(), -0.020, 1e-12);
+}
+
 TEST(KeyFramesTest, GroupAHasNoPreKeying) {
   scores::Performance p;
   p.notes = {MakeNote(60, 1.0, 1.5, 2)};
