@@ -30,9 +30,11 @@ constexpr double kWhiteStrikeBackIn = 0.012;   // behind the black keys' front e
 // the palm rolled 50° toward the little finger although the forearm's pronation was at its limit.
 // The flexed fingers then leant into the keys beside their own (the chords' right middle DIP
 // 9 mm inside A4 through C-E-G-C). With the thumb at the front edge and the little finger as deep
-// as the long fingers the hand stays square to the keys. Over five shoulder offsets
-// (scene_contact_noise) the chords' frames with skin in unplayed keys went 362 -> 93.6; with the
-// thumb 10 mm in they stayed at 323, with the thumb 20 mm in and the little finger 30 mm at 365.
+// as the long fingers the hand stays nearly square to the keys (yaw 21.5° -> 5.9°, at 1.0 s of
+// the chords). Over five shoulder offsets (scene_contact_noise) the chords' frames with skin in
+// unplayed keys went 362 -> 114.8 (68-190). Measured with a rule over the neighbours in time and
+// the thumb's outer distal capsules shortened: the thumb 10 mm in gave 323, the thumb 20 mm in
+// with the little finger 30 mm 365, the thumb 5 mm in with the little finger 25 mm 349.
 constexpr double kWhiteStrikeThumbOctave = 0.005;
 constexpr double kWhiteStrikeFiveOctave = 0.030;
 // A finger too wide for a white key's back part strikes this far in front of the black keys'
