@@ -59,6 +59,16 @@ bool BlackNear(int pitch, std::span<const int> neighbours) {
   });
 }
 
+// Semitones from the lowest to the highest of `pitch` and `others`.
+int Span(int pitch, std::span<const int> others) {
+  int lowest = pitch, highest = pitch;
+  for (const int p : others) {
+    lowest = std::min(lowest, p);
+    highest = std::max(highest, p);
+  }
+  return highest - lowest;
+}
+
 }  // namespace
 
 bool IsBlackPitch(int pitch) {
@@ -165,10 +175,7 @@ Eigen::Vector3d Keyboard::StrikePoint(int pitch, const StrikeContext& context) c
     // down between them would otherwise take both black neighbours down with its sides), and
     // when the hand is not stretched across an octave (an extended finger lies over them). The
     // neighbours are not empty here: one of them is the black key near.
-    const auto [lowest, highest] =
-        std::minmax_element(context.neighbour_pitches.begin(), context.neighbour_pitches.end());
-    const bool stretched =
-        std::max(*highest, pitch) - std::min(*lowest, pitch) >= options_.stretch_semitones;
+    const bool stretched = Span(pitch, context.neighbour_pitches) >= options_.stretch_semitones;
     if (!stretched && k.back_x_max - k.back_x_min >= options_.finger_width_m + 2 * options_.gap_m) {
       const double x = 0.5 * (k.back_x_min + k.back_x_max);
       return {x, k.top_y, black_front_z - kWhiteStrikeBackIn};
@@ -177,16 +184,11 @@ Eigen::Vector3d Keyboard::StrikePoint(int pitch, const StrikeContext& context) c
     return {k.centre_x, k.top_y,
             std::min(k.front_z - kWhiteStrikeLong, black_front_z + kWhiteStrikeBeforeBlack)};
   }
-  int lowest = pitch, highest = pitch;
-  for (const int p : context.chord_pitches) {
-    lowest = std::min(lowest, p);
-    highest = std::max(highest, p);
-  }
   // Three notes or more: a two-note octave leaves the fingers between free to rise, and moving
   // its thumb and little finger put the next pose of the corpus sonata facile's left arm (after
   // its G2-G3 octaves, D4-A4-C5 at the arm's reach, method C b) 0.5 mm out of reach.
-  const bool octave =
-      context.chord_pitches.size() >= 2 && highest - lowest >= options_.stretch_semitones;
+  const bool octave = context.chord_pitches.size() >= 2 &&
+                      Span(pitch, context.chord_pitches) >= options_.stretch_semitones;
   double depth = kWhiteStrikeLong;
   if (finger == 1) {
     depth = in_among_black ? kWhiteStrikeThumbIn
