@@ -2,8 +2,10 @@
 #include "solver/key_frames.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <string>
+#include <utility>
 
 namespace ph::solver {
 namespace {
@@ -193,19 +195,29 @@ std::vector<KeyFrame> PlanKeyFrames(const scores::Performance& performance, scor
       assign(f, i, FingerRole::kHolding, pressed);
     if (lift < frames.size() && lift > off) assign(lift, i, FingerRole::kReleased, above);
   }
+  // The other hand's notes, per key: from pre_keying_s + other_hand_s before the onset to the
+  // lift.
+  std::array<std::vector<std::pair<double, double>>, kNumKeys> others;
+  for (std::size_t j = 0; j < notes.size(); ++j)
+    if (notes[j].hand != hand && Playable(notes[j]))
+      others[notes[j].pitch - kLowestPitch].emplace_back(
+          notes[j].onset_s - options.pre_keying_s - options.other_hand_s,
+          release[j] + options.release_lift_s);
   // A key struck again by another finger (a repeated note with a change of finger): the finger
   // that let it go gets out of the way instead of waiting over it, where the other one comes
   // down (two pads at one point made the IK jump between frames a millisecond apart and the
-  // key went down 29 ms early: Für Elise corpus, A2 in bar 69, method A, group b).
+  // key went down 29 ms early: Für Elise corpus, A2 in bar 69, method A, group b). Likewise
+  // a key the other hand comes to (KeyFrameOptions::other_hand_s).
   for (KeyFrame& frame : frames)
     for (FingerTarget& released : frame.fingers) {
       if (released.role != FingerRole::kReleased) continue;
+      bool taken = false;
       for (const FingerTarget& other : frame.fingers)
-        if (&other != &released && other.pitch == released.pitch &&
-            Priority(other.role) > Priority(FingerRole::kReleased)) {
-          released = FingerTarget{};
-          break;
-        }
+        taken |= &other != &released && other.pitch == released.pitch &&
+                 Priority(other.role) > Priority(FingerRole::kReleased);
+      for (const auto& [from, to] : others[released.pitch - kLowestPitch])
+        taken |= from <= frame.time_s && frame.time_s <= to;
+      if (taken) released = FingerTarget{};
     }
   return frames;
 }

@@ -35,6 +35,13 @@ struct KeyFrameOptions {
   // fingering gives one finger), is let go this long before that onset (at most half way into
   // its note): it needs the time to come out of one key and get over the next.
   double finger_transfer_s = 0.050;
+  // A finger lets go of a key and waits over it, unless the other hand is on that key or comes
+  // to it less than this before its pre-keying: then the finger is free, out of the other
+  // hand's way. Für Elise's bars 13–15, where the hands take turns on E5 and D#5, over five
+  // shoulder offsets (contact_noise, with KeyPoseOptions::apart_in_between_arm_rad): frames with
+  // the hands more than 2 mm inside each other 82.8 → 39.0, arm snaps 14.8 → 21.0, with skin in
+  // an unplayed key 69.2 → 68.0. 0: only while the other hand pre-keys, strikes or holds it.
+  double other_hand_s = 0.3;
   // Moments closer than this are one key frame (a chord's notes, a release at the next onset).
   double merge_s = 1e-4;
   // Dense passages: a pre-keying frame squeezed between its lower bound and the onset is
@@ -90,7 +97,8 @@ std::vector<double> PlayedReleases(const scores::Performance& performance,
 //  then waits), and is dropped when less than min_pre_keying_s would remain. When one finger gets
 //  two roles at one frame, keying and holding win over pre-keying, which wins over released;
 //  between equals, the later note. A finger released over a key that another finger pre-keys,
-//  strikes or holds at that frame (a repeated note with a change of finger) is free there.
+//  strikes or holds at that frame (a repeated note with a change of finger), or that the other
+//  hand plays then or soon after (KeyFrameOptions::other_hand_s), is free there.
 std::vector<KeyFrame> PlanKeyFrames(const scores::Performance& performance, scores::Hand hand,
                                     const Keyboard& keyboard, const KeyFrameOptions& options,
                                     std::vector<std::string>* warnings = nullptr);

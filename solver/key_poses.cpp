@@ -202,7 +202,7 @@ KeyPose PoseSolver::Solve(const KeyFrame& frame, const JointVector& q0, Drop dro
   bool strikes = false;
   for (const FingerTarget& t : frame.fingers)
     strikes |= t.role == FingerRole::kKeying || t.role == FingerRole::kPreKeying;
-  if (Apart() && !strikes) other_hand->At(frame.time_s, &others_);
+  if (Apart() && !strikes && apart_in_between_) other_hand->At(frame.time_s, &others_);
   PlayedKeys played{};
   // With the whole hand kept clear, a finger's key is no longer its own once let go
   // (KeyPoseOptions::release_extra_m).
@@ -539,6 +539,15 @@ void PoseSolver::Refine(const KeyFrame& fa, const KeyPose& a, const KeyFrame& fb
     shape_in_between_ = true;
     plain.iterations += pose.iterations;
     if (swing(plain.q) < swing(pose.q)) pose = plain;
+  }
+  // Likewise the other hand's capsules, where the hands cannot both keep out
+  // (KeyPoseOptions::apart_in_between_arm_rad).
+  if (Apart() && swing(pose.q) > options_.apart_in_between_arm_rad) {
+    apart_in_between_ = false;
+    KeyPose alone = Solve(mid, q_mid);
+    apart_in_between_ = true;
+    alone.iterations += pose.iterations;
+    if (swing(alone.q) < swing(pose.q)) pose = alone;
   }
   in_between_ = false;
   movable_ = (1u << kNumFingers) - 1;

@@ -150,6 +150,15 @@ struct KeyPoseOptions {
   // off (2°: 1 false press; 4°: 1; 8°: none). Measured on scene_frame_test, frames with skin in
   // an unplayed key: Für Elise 185 → 200, K. 545 137 → 139, the chords 483 → 483.
   double finger_shape_in_between_arm_rad = 0.14;
+  // Likewise, an in-between frame kept apart from the other hand (OtherHand) whose solution
+  // moves an arm joint more than this from the interpolated pose is solved again without the
+  // other hand, and the smaller move kept. Where the hands cannot both keep out (Für Elise's
+  // bars 13–15, the hands in turn on E5 and D#5), the push of each in-between frame threw the
+  // arm into another configuration and the next one back: poses 0.5 ms apart, the left wrist
+  // turning 44 rad/s. Für Elise over five shoulder offsets (contact_noise): arm snaps
+  // 26.6 → 14.8 with this alone, frames with the hands more than 2 mm inside each other
+  // 70.2 → 82.8, with skin in an unplayed key 63.6 → 69.2.
+  double apart_in_between_arm_rad = 0.07;
   // In an in-between frame, the fingers free there move out of the keys they do not play (their
   // own joints, the pad kept above the keys), not only those free at both ends of the interval:
   // a finger on its way from the key it released to the next it strikes hung its distal bones

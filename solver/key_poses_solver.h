@@ -111,6 +111,8 @@ class PoseSolver {
   // The in-between frame being solved keeps the hand's shape (KeyPoseOptions::
   // finger_shape_in_between; Refine turns it off for a frame the shape would swing the arm in).
   bool shape_in_between_ = true;
+  // Likewise it keeps apart from the other hand (KeyPoseOptions::apart_in_between_arm_rad).
+  bool apart_in_between_ = true;
   // The fingers ClearHand may move (bit f for finger f + 1): all at a key frame; in an
   // in-between frame those free there (KeyPoseOptions::free_finger_ramp_s).
   unsigned movable_ = (1u << kNumFingers) - 1;

@@ -661,9 +661,14 @@ TEST_P(FrameBuilderTest, PadsTrackTheModelAndKeysOnlyMoveWhenPlayed) {
   // chords 362 → 114.8 frames (68–190), deepest 15.6 → 11.3 mm, but now 55.4 frames of a finger
   // playing nothing (0 before): the right middle finger, free in C-F-A-C between the index on F4
   // and the ring finger on A4, hooked 11 mm into G4; the other scores unchanged (no octave
-  // chords). The bounds are the offset 0.
+  // chords). A finger that let a key go making way for the other hand (KeyFrameOptions::
+  // other_hand_s) and the in-between frames kept apart from it only where that does not swing
+  // the arm (KeyPoseOptions::apart_in_between_arm_rad), over five offsets: Für Elise 63.6 → 68.0
+  // (62–75; worse: at −1 µm the left hand's free fingers 15 mm inside G#4 in the bridge), free
+  // fingers 3.6 → 7.0; the other scores unchanged (the hands share no key). The bounds are the
+  // offset 0.
   const std::map<std::string, ContactBound> bounds = {
-      {"fur_elise", {63, 9.9, 3, 4.6, 74}},            // of 1260 frames
+      {"fur_elise", {62, 9.9, 2, 2.5, 39}},            // of 1260 frames
       {"k545_opening", {52, 19.2, 20, 6.6, 6}},        // of 660
       {"chord_progression", {68, 11.3, 55, 11.3, 0}},  // of 499
       {"c_major_scale", {1, 3.7, 0, 0.0, 0}},          // of 347
@@ -680,6 +685,9 @@ TEST_P(FrameBuilderTest, PadsTrackTheModelAndKeysOnlyMoveWhenPlayed) {
   // left is the bridge of Für Elise (26.4–30.5 s), where the score has the two hands take E5 and
   // D#5 in turn 0.23 s apart, each with its palm over the same keys: with the pads held the
   // hands cannot pass each other (the frames that strike or approach a key keep their pose).
+  // With the finger that let E5 or D#5 go free while the other hand comes (KeyFrameOptions::
+  // other_hand_s), Für Elise 74 → 39 (over five offsets 70.2 → 39.0, deepest 51.4 → 55.3 mm:
+  // the two thenar eminences, where the turns change hands).
   EXPECT_LE(hands_frames, bound.hands_frames);
 }
 

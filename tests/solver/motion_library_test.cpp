@@ -140,9 +140,13 @@ INSTANTIATE_TEST_SUITE_P(
                       // offsets 29.4 → 26.6), K. 545 53 → 56 (worse; 54.0 → 55.0), the chords
                       // 13 → 11, the thumb-under study 9 → 5. An octave chord's thumb at the
                       // front of its key and its little finger 30 mm in (Keyboard::StrikePoint):
-                      // the chords 11 → 13 (worse; over five offsets 11.2 → 13.0).
+                      // the chords 11 → 13 (worse; over five offsets 11.2 → 13.0). A finger
+                      // that let a key go making way for the other hand (KeyFrameOptions::
+                      // other_hand_s), with the in-between frames kept apart from it only where
+                      // that does not swing the arm (KeyPoseOptions::apart_in_between_arm_rad):
+                      // C b Für Elise 25 → 21 (over five offsets 26.6 → 21.0).
                       PatternCase{"fur_elise.musicxml", IkMethod::kPrior, false, true, 11},
-                      PatternCase{"fur_elise.musicxml", IkMethod::kPrior, true, true, 25},
+                      PatternCase{"fur_elise.musicxml", IkMethod::kPrior, true, true, 21},
                       PatternCase{"k545_opening.musicxml", IkMethod::kPrior, false, true, 19},
                       PatternCase{"k545_opening.musicxml", IkMethod::kPrior, true, true, 56},
                       PatternCase{"chord_progression.musicxml", IkMethod::kPrior, true, true, 13},

@@ -279,15 +279,14 @@ TEST(MotionMetricsTest, OneNotePlayedExactly) {
   EXPECT_LT(m.max_ik_residual_m, IkOptions{}.tolerance_m);
 }
 
-// Both index fingers on E4 in turn, the hands not kept apart (no hand clearance): each hand
-// waits over the key while the other plays it, so the hands are inside each other, and the
-// motion says when. Two octaves apart they never meet.
-TEST(HandsOverlapTest, NamesTheStretchWhereTheHandsShareAKey) {
+// The left index holds E4 while the right index plays F4 beside it, the hands not kept apart
+// (no hand clearance): the hands are inside each other, and the motion says when. Two octaves
+// apart they never meet.
+TEST(HandsOverlapTest, NamesTheStretchWhereTheHandsMeet) {
   const ArmModel left(ArmModelOptions{}, Side::kLeft), right(ArmModelOptions{}, Side::kRight);
   const Keyboard& kb = DefaultKeyboard();
   scores::Performance shared;
-  shared.notes = {MakeNote(64, 0.5, 0.9, 2, Hand::kLeft), MakeNote(64, 1.0, 1.4, 2),
-                  MakeNote(64, 1.5, 1.9, 2, Hand::kLeft)};
+  shared.notes = {MakeNote(64, 0.5, 1.9, 2, Hand::kLeft), MakeNote(65, 1.0, 1.4, 2)};
   const BuiltMotion built = BuildMotion(shared, left, right, kb, MotionOptions{});
   const HandsOverlapOptions o;
   const std::vector<HandsOverlap> found = FindHandsOverlaps(built.motion, left, right, kb, o);
@@ -296,7 +295,9 @@ TEST(HandsOverlapTest, NamesTheStretchWhereTheHandsShareAKey) {
   EXPECT_GT(h.deepest_m, 0.01);
   EXPECT_LE(h.first_s, h.deepest_s);
   EXPECT_LE(h.deepest_s, h.last_s);
-  // The right hand presses E4 at 1.0–1.4 s under the waiting left.
+  // The right hand presses F4 at 1.0–1.4 s beside the left's held E4. (With the left letting E4
+  // go and striking it again after the right, the left makes way: KeyFrameOptions::
+  // other_hand_s.)
   EXPECT_LT(h.first_s, 1.0);
   EXPECT_GT(h.last_s, 1.4);
   EXPECT_GE(h.first_s, built.motion.start_s());
@@ -397,6 +398,33 @@ TEST(KeyFramesTest, AFingerThatLetAKeyGoMakesWayForTheNextOnIt) {
         }
   // A release with nothing else on the key still lifts the finger over it.
   EXPECT_EQ(At(frames, 0.53, 1).role, FingerRole::kReleased);
+}
+
+// The hands in turn on one key (Für Elise's bars 13–15): the right hand's 5 lets E5 go at 0.5
+// and the left thumb strikes it at 0.8 (pre-keying from 0.7). The right finger is free at its
+// lift (0.53), not waiting over E5 where the left hand comes; a left onset later than
+// other_hand_s past that leaves it waiting, and so does one on another key.
+TEST(KeyFramesTest, AFingerThatLetAKeyGoMakesWayForTheOtherHand) {
+  const KeyFrameOptions o;
+  ASSERT_NEAR(o.other_hand_s, 0.3, 1e-12);
+  const auto lifted = [&](double left_onset_s, int left_pitch) {
+    scores::Performance p;
+    p.notes = {MakeNote(76, 0.2, 0.5, 5),
+               MakeNote(left_pitch, left_onset_s, left_onset_s + 0.2, 1, Hand::kLeft)};
+    return At(PlanKeyFrames(p, Hand::kRight, DefaultKeyboard(), o), 0.53, 5).role;
+  };
+  EXPECT_EQ(lifted(0.8, 76), FingerRole::kFree);
+  // Its window opens pre_keying_s + other_hand_s = 0.4 s before its onset: 0.53 + 0.4 = 0.93.
+  EXPECT_EQ(lifted(0.92, 76), FingerRole::kFree);
+  EXPECT_EQ(lifted(0.94, 76), FingerRole::kReleased);
+  EXPECT_EQ(lifted(0.8, 75), FingerRole::kReleased);
+  // The left thumb striking E5 just after the lift (0.54): free too.
+  EXPECT_EQ(lifted(0.54, 76), FingerRole::kFree);
+  // The left hand's own frames are the left hand's: its thumb lifts over E5 as before.
+  scores::Performance p;
+  p.notes = {MakeNote(76, 0.2, 0.5, 5), MakeNote(76, 0.8, 1.0, 1, Hand::kLeft)};
+  EXPECT_EQ(At(PlanKeyFrames(p, Hand::kLeft, DefaultKeyboard(), o), 1.03, 1).role,
+            FingerRole::kReleased);
 }
 
 // One finger plays C4, E4, G4 legato (group a: no pre-keying): it travels over D4 and F4, and
