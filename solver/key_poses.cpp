@@ -532,23 +532,20 @@ void PoseSolver::Refine(const KeyFrame& fa, const KeyPose& a, const KeyFrame& fb
   // the next in-between frame back (KeyPoseOptions::finger_shape_in_between_arm_rad): such a
   // frame is solved again without the shape and the smaller swing kept.
   const auto swing = [&](const JointVector& q) { return ArmChange(q, q_mid); };
+  // Solved again with `*with` off, the smaller swing kept.
+  const auto without = [&](bool* with) {
+    *with = false;
+    KeyPose other = Solve(mid, q_mid);
+    *with = true;
+    other.iterations += pose.iterations;
+    if (swing(other.q) < swing(pose.q)) pose = other;
+  };
   if (options_.finger_shape && options_.finger_shape_in_between &&
-      swing(pose.q) > options_.finger_shape_in_between_arm_rad) {
-    shape_in_between_ = false;
-    KeyPose plain = Solve(mid, q_mid);
-    shape_in_between_ = true;
-    plain.iterations += pose.iterations;
-    if (swing(plain.q) < swing(pose.q)) pose = plain;
-  }
+      swing(pose.q) > options_.finger_shape_in_between_arm_rad)
+    without(&shape_in_between_);
   // Likewise the other hand's capsules, where the hands cannot both keep out
   // (KeyPoseOptions::apart_in_between_arm_rad).
-  if (Apart() && swing(pose.q) > options_.apart_in_between_arm_rad) {
-    apart_in_between_ = false;
-    KeyPose alone = Solve(mid, q_mid);
-    apart_in_between_ = true;
-    alone.iterations += pose.iterations;
-    if (swing(alone.q) < swing(pose.q)) pose = alone;
-  }
+  if (Apart() && swing(pose.q) > options_.apart_in_between_arm_rad) without(&apart_in_between_);
   in_between_ = false;
   movable_ = (1u << kNumFingers) - 1;
   ramped_ = 0;
