@@ -79,7 +79,7 @@ struct ClearanceOptions {
   double interval_slack_m = 0.0005;
   // A free finger whose capsules stay deeper than this after the step is tried again from its
   // rest shape, from a straight, lifted one and from one raised at its knuckle, at key frames
-  // (KeyPoseOptions::hand_clearance), m.
+  // and in long in-between frames (KeyPoseOptions::hand_clearance, reseed_in_between_min_s), m.
   double reseed_depth_m = 0.005;
   // At key frames, each finger with a target is moved too, by its own joints with its pad held
   // (KeyPoseOptions::hand_clearance): a pressing finger hooked back under its pad (its PIP and

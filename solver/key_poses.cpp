@@ -526,6 +526,15 @@ void PoseSolver::Refine(const KeyFrame& fa, const KeyPose& a, const KeyFrame& fb
     const double near_end_s = std::min(mid.time_s - fa.time_s, fb.time_s - mid.time_s);
     ramp_weight_ = ramped_ ? std::clamp(near_end_s / options_.free_finger_ramp_s, 0.0, 1.0) : 1.0;
   }
+  // A finger free here and at fb has no key to go to before fb: over a long enough interval it
+  // may take another shape to come out of a hook (ClearHand), as at a key frame
+  // (KeyPoseOptions::reseed_in_between_min_s).
+  const unsigned key_frame_reseedable = reseedable;
+  reseedable = 0;
+  if (fb.time_s - fa.time_s >= options_.reseed_in_between_min_s)
+    for (int f = 0; f < kNumFingers; ++f)
+      if (mid.fingers[f].role == FingerRole::kFree && fb.fingers[f].role == FingerRole::kFree)
+        reseedable |= 1u << f;
   const JointVector q_mid = (1 - s) * a.q + s * b.q;
   KeyPose pose = Solve(mid, q_mid);
   // The shape's floors may swing the arm about the held pads into another configuration, and
@@ -549,6 +558,7 @@ void PoseSolver::Refine(const KeyFrame& fa, const KeyPose& a, const KeyFrame& fb
   in_between_ = false;
   movable_ = (1u << kNumFingers) - 1;
   ramped_ = 0;
+  reseedable = key_frame_reseedable;
   FreeDropped(&mid);
   Refine(fa, a, mid, pose, depth + 1, frames, poses);
   Accept(pose);

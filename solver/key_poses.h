@@ -101,13 +101,23 @@ struct KeyPoseOptions {
   // finger free there and in the key frames either side whose capsules stay deeper than
   // clearance.reseed_depth_m (a finger hooked under the keys: the step is local) is tried again
   // from its rest shape, from a straight one and from one raised at its knuckle, and the shape
-  // leaving the least depth is kept.
+  // leaving the least depth is kept. So is a finger in an in-between frame of an interval at
+  // least reseed_in_between_min_s long, where it is free and free at the interval's end (it
+  // goes to no key before that end; the interval's start may be its release).
   // KeyPose::clearance_depth_m is what is left. Off by default: with it, the library's patterns
   // (solver_motion_library_test, all four methods, both groups) keep their bounds, but 3 of the
   // corpus cases of that test do not (Für Elise C a: 2 false presses; Mozart's sonata facile A a: a
   // note 16.3 ms off; C b: a pose out of reach).
   bool hand_clearance = false;
   ClearanceOptions clearance;
+  // The chords' right middle finger let G4 go and lay hooked in G4 and G#4 for the 3.9 s of
+  // C-F-A-C played 1-2-4-5: the key frames either side are its release and a frame 3.9 s later,
+  // so it was never reseeded. Over five shoulder offsets (scene_contact_noise), frames with skin
+  // in unplayed keys, ∞ (key frames only) → 0.25 s: the chords 114.8 → 78.8 (fingers playing
+  // nothing 55 → 3), K. 545 49.6 → 46.6, Für Elise, the scale and the thumb-under study
+  // unchanged (68.0, 1.0, 0.2). At 0.1 s, Für Elise's left hand in the bridge took new shapes
+  // into C#5 (offset 0: 62 → 71 frames); at 0.5 s the chords kept 39 and K. 545 went back to 52.
+  double reseed_in_between_min_s = 0.25;
   // The hand's shape: each finger keeps its PIP and DIP joint centres (the thumb's MCP and IP)
   // above the keys it does not play, by the skin's radius there (HandClearance::Floor with the
   // clearance capsules' radii, KnuckleRadius) plus finger_shape_margin_m; over its own key it may

@@ -145,9 +145,11 @@ void PoseSolver::ClearHand(const KeyPoseTargets& targets, const PlayedKeys& play
     // rolled and pitched toward the keys, and a level finger still points into them; Für
     // Elise's left middle finger at 27.7 s was 26.6 mm inside G4). Its pose is the null
     // space's, so any shape that clears is as good; the one that leaves the least depth is
-    // kept. Only at key frames: a new shape in an in-between frame bent a finger's way to its
-    // next key (a C5 in Für Elise C b came down 1.002 ms early).
-    if (!in_between_ && best > options_.clearance.reseed_depth_m) {
+    // kept. At key frames, and in an in-between frame only for a finger with no key to go to
+    // before the interval's end (`reseedable`, KeyPoseOptions::reseed_in_between_min_s): a new
+    // shape in an in-between frame bent a finger's way to its next key (a C5 in Für Elise C b
+    // came down 1.002 ms early).
+    if (best > options_.clearance.reseed_depth_m) {
       for (int shape = 0; shape < 3; ++shape) {
         JointVector seed = result->q;
         unsigned moved_fingers = 0;

@@ -126,7 +126,8 @@ class PoseSolver {
  public:
   // The free fingers ClearHand may try other shapes for at a key frame
   // (ClearanceOptions::reseed_depth_m): those without a target in the key frames either side
-  // too (one about to strike or just released keeps its way).
+  // too (one about to strike or just released keeps its way). Refine sets it for an in-between
+  // frame (KeyPoseOptions::reseed_in_between_min_s) and puts the key frame's back.
   unsigned reseedable = (1u << kNumFingers) - 1;
 
  private:

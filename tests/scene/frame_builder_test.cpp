@@ -665,14 +665,18 @@ TEST_P(FrameBuilderTest, PadsTrackTheModelAndKeysOnlyMoveWhenPlayed) {
   // other_hand_s) and the in-between frames kept apart from it only where that does not swing
   // the arm (KeyPoseOptions::apart_in_between_arm_rad), over five offsets: Für Elise 63.6 → 68.0
   // (62–75; worse: at −1 µm the left hand's free fingers 15 mm inside G#4 in the bridge), free
-  // fingers 3.6 → 7.0; the other scores unchanged (the hands share no key). The bounds are the
-  // offset 0.
+  // fingers 3.6 → 7.0; the other scores unchanged (the hands share no key). A free finger
+  // reseeded in the in-between frames of a long interval too (KeyPoseOptions::
+  // reseed_in_between_min_s), over five offsets: the chords 114.8 → 78.8 (39–146; the right
+  // middle finger out of G4, fingers playing nothing 55.4 → 3.0, but deepest 11.3 → 11.8 mm: the
+  // index and ring fingers' knuckles in E4 and G#4 in another configuration of the held hand),
+  // K. 545 49.6 → 46.6, the others unchanged. The bounds are the offset 0.
   const std::map<std::string, ContactBound> bounds = {
-      {"fur_elise", {62, 9.9, 2, 2.5, 39}},            // of 1260 frames
-      {"k545_opening", {52, 19.2, 20, 6.6, 6}},        // of 660
-      {"chord_progression", {68, 11.3, 55, 11.3, 0}},  // of 499
-      {"c_major_scale", {1, 3.7, 0, 0.0, 0}},          // of 347
-      {"thumb_under", {1, 2.8, 1, 2.8, 0}},            // of 379
+      {"fur_elise", {62, 9.9, 2, 2.5, 39}},          // of 1260 frames
+      {"k545_opening", {49, 19.2, 17, 6.6, 6}},      // of 660
+      {"chord_progression", {39, 11.8, 5, 7.9, 0}},  // of 499
+      {"c_major_scale", {1, 3.7, 0, 0.0, 0}},        // of 347
+      {"thumb_under", {1, 2.8, 1, 2.8, 0}},          // of 379
   };
   const ContactBound& bound = bounds.at(GetParam());
   EXPECT_LE(static_cast<int>(frames_with_contact.size()), bound.frames);
