@@ -38,6 +38,8 @@ void PrintText(const LoadedMotion& l, const solver::MotionMetrics& m,
     std::printf(" (%s %s at %.3f s)", m.peak_arm_side == solver::Side::kLeft ? "left" : "right",
                 std::string(solver::kJointNames[m.peak_arm_joint]).c_str(), m.peak_arm_time_s);
   std::printf(", %ld snaps (faster than %.0f rad/s)\n", m.arm_snaps, options.arm_snap_rad_s);
+  std::printf("finger flips (a joint faster than %.0f rad/s, the pad still): %ld\n",
+              options.finger_flip_rad_s, m.finger_flips);
   std::printf("key poses: %d, %d unreachable, IK residual mean %.4f mm max %.4f mm\n", m.key_poses,
               m.unreachable_poses, 1e3 * m.mean_ik_residual_m, 1e3 * m.max_ik_residual_m);
   std::printf("warnings: %zu\n", l.warnings.size());

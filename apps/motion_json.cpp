@@ -154,6 +154,7 @@ json MetricsJson(const solver::MotionMetrics& m) {
           {"peak_arm_joint",
            m.peak_arm_joint < 0 ? json(nullptr) : json(solver::kJointNames[m.peak_arm_joint])},
           {"peak_arm_time_s", m.peak_arm_time_s},
+          {"finger_flips", m.finger_flips},
           {"key_poses", m.key_poses},
           {"unreachable_poses", m.unreachable_poses},
           {"mean_ik_residual_m", m.mean_ik_residual_m},

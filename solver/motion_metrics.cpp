@@ -144,6 +144,7 @@ MotionMetrics ComputeMotionMetrics(const Motion& motion, const std::vector<score
     for (int s = 0; s < 2; ++s) {
       const ArmModel& model = s == 0 ? left : right;
       const JointVector q = motion.Sample(model.side(), t);
+      const JointVector q_before = k > 0 ? previous_q[s] : q;
       if (k > 0) {
         int joint = 0;
         const double speed =
@@ -163,8 +164,14 @@ MotionMetrics ComputeMotionMetrics(const Motion& motion, const std::vector<score
       energy_sum += e;
       m.max_prior_energy = std::max(m.max_prior_energy, e);
       ForwardKinematics(model, q, &data);
-      for (int f = 0; f < kNumFingers; ++f)
+      for (int f = 0; f < kNumFingers; ++f) {
         pads[s * kNumFingers + f] = data.p_KP[f];
+        if (history.empty()) continue;
+        const double moved = (data.p_KP[f] - history.back()[s * kNumFingers + f]).norm();
+        const double turn =
+            (q - q_before).segment<4>(FingerFirstJoint(f + 1)).cwiseAbs().maxCoeff() * o.fps;
+        m.finger_flips += moved < o.still_pad_m && turn > o.finger_flip_rad_s;
+      }
     }
     const std::array<double, kNumKeys> depression = KeyDepressions(keyboard, pads);
     for (int key = 0; key < kNumKeys; ++key) {

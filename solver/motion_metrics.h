@@ -35,6 +35,14 @@ struct MetricsOptions {
   // pianist's wrist and elbow motion; a jump between two arm configurations within a few
   // milliseconds (the solver's) is far above it.
   double arm_snap_rad_s = 15.0;
+  // A finger whose pad moves less than still_pad_m between two frames (held on its key, or
+  // waiting over it) while one of its joints turns faster than finger_flip_rad_s has flipped:
+  // the IK's null space took another shape of that finger for the same pad, between two poses a
+  // few milliseconds apart. 30 rad/s (29° a frame at 60 fps): a finger waiting over its key while
+  // the hand moves on curls about its pad at up to 27 rad/s over several frames (Für Elise's left
+  // index, pre-keying E3), which is the hand's motion and not a flip. 1 mm is a held pad's drift.
+  double finger_flip_rad_s = 30.0;
+  double still_pad_m = 0.001;
 };
 
 struct MotionMetrics {
@@ -66,6 +74,9 @@ struct MotionMetrics {
   // and the frame-to-frame steps (per arm) with one faster than MetricsOptions::arm_snap_rad_s.
   double peak_arm_speed_rad_s = 0;
   long arm_snaps = 0;
+  // Frame-to-frame steps (per finger) in which a finger flipped (MetricsOptions::
+  // finger_flip_rad_s): its knuckles jump while its pad stays.
+  long finger_flips = 0;
   // Where the fastest step is: its arm, its joint (kJointNames; −1 when no arm joint moves)
   // and the time it ends at, s: the key poses around that time are where a snap comes from.
   Side peak_arm_side = Side::kLeft;

@@ -73,6 +73,7 @@ TEST(MotionMetricsCommandTest, FileMetricsEqualTheInMemoryOnes) {
   EXPECT_DOUBLE_EQ(file.at("max_ik_residual_m").get<double>(), m.max_ik_residual_m);
   EXPECT_DOUBLE_EQ(file.at("peak_arm_speed_rad_s").get<double>(), m.peak_arm_speed_rad_s);
   EXPECT_EQ(file.at("arm_snaps").get<long>(), m.arm_snaps);
+  EXPECT_EQ(file.at("finger_flips").get<long>(), m.finger_flips);
   // Where the fastest arm step is: a joint of one arm, named, at a time of the motion.
   ASSERT_GE(m.peak_arm_joint, 0);
   EXPECT_EQ(file.at("peak_arm_side").get<std::string>(),

@@ -3,8 +3,9 @@
 // score (default: the five of the test) as the test does, once per offset with both shoulders moved
 // along x by that many metres (default 0, ±1 nm, ±1 µm), and prints per run the frames (30 fps)
 // with skin more than 0.5 mm inside an unplayed key, those of fingers playing nothing, the
-// deepest, the arm snaps (MotionMetrics at 60 fps) and the frames with the hands' capsules more
-// than 2 mm inside each other (and the deepest); then per score the mean and the range.
+// deepest, the arm snaps and the finger flips (MotionMetrics at 60 fps) and the frames with the
+// hands' capsules more than 2 mm inside each other (and the deepest); then per score the mean
+// and the range.
 // The key-pose solver is warm-started pose after pose, so a nanometre can send it down another
 // path: judge a solver change on the mean over the offsets, not on the offset 0 the test sees.
 // With --frames it also lists, per run, each frame with skin in an unplayed key and per arm
@@ -34,6 +35,7 @@ struct Run {
   int hands_frames = 0;  // the hands' capsules more than 2 mm inside each other
   double hands_mm = 0;
   long arm_snaps = 0;
+  long finger_flips = 0;
 };
 
 Run Measure(const std::string& score, double offset_m, bool list_frames) {
@@ -95,9 +97,10 @@ Run Measure(const std::string& score, double offset_m, bool list_frames) {
     run.hands_frames += hands_mm > 2;
     run.hands_mm = std::max(run.hands_mm, hands_mm);
   }
-  run.arm_snaps = solver::ComputeMotionMetrics(motion, piece->performance.notes, piece->left(),
-                                               piece->right(), keyboard)
-                      .arm_snaps;
+  const solver::MotionMetrics metrics = solver::ComputeMotionMetrics(
+      motion, piece->performance.notes, piece->left(), piece->right(), keyboard);
+  run.arm_snaps = metrics.arm_snaps;
+  run.finger_flips = metrics.finger_flips;
   return run;
 }
 
@@ -146,9 +149,10 @@ int main(int argc, char** argv) {
         const Run& r = runs.back();
         std::printf(
             "%s %+g m: %d frames (fingers playing nothing %d, deepest %.2f mm), deepest %.2f "
-            "mm, %ld arm snaps, hands inside each other %d frames (deepest %.1f mm)\n",
+            "mm, %ld arm snaps, %ld finger flips, hands inside each other %d frames (deepest "
+            "%.1f mm)\n",
             score.c_str(), offset, r.frames, r.free_frames, r.free_deepest_mm, r.deepest_mm,
-            r.arm_snaps, r.hands_frames, r.hands_mm);
+            r.arm_snaps, r.finger_flips, r.hands_frames, r.hands_mm);
         std::fflush(stdout);
       }
       const auto stat = [&](auto field) {
@@ -165,12 +169,13 @@ int main(int argc, char** argv) {
       };
       std::printf(
           "%s mean over %zu offsets: %s frames, %s free (deepest %s mm), deepest %s mm, %s arm "
-          "snaps, hands inside each other %s frames (deepest %s mm)\n",
+          "snaps, %s finger flips, hands inside each other %s frames (deepest %s mm)\n",
           score.c_str(), runs.size(), stat([](const Run& r) { return r.frames; }).c_str(),
           stat([](const Run& r) { return r.free_frames; }).c_str(),
           stat([](const Run& r) { return r.free_deepest_mm; }).c_str(),
           stat([](const Run& r) { return r.deepest_mm; }).c_str(),
           stat([](const Run& r) { return static_cast<double>(r.arm_snaps); }).c_str(),
+          stat([](const Run& r) { return static_cast<double>(r.finger_flips); }).c_str(),
           stat([](const Run& r) { return r.hands_frames; }).c_str(),
           stat([](const Run& r) { return r.hands_mm; }).c_str());
     }

@@ -1,6 +1,8 @@
 // Key frames, key poses, Motion sampling, key depression and metrics (solver/key_frames.h …).
 #include <gtest/gtest.h>
 
+#include <Eigen/QR>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -550,6 +552,58 @@ TEST(MotionMetricsTest, ArmSpeedIsTheFastestArmJointAndCountsSnaps) {
   MetricsOptions slow;
   slow.arm_snap_rad_s = 0.4;  // the wrist's 60 steps at 0.5 rad/s count too, not the elbow's 0.3
   EXPECT_EQ(ComputeMotionMetrics(motion, {}, left, right, DefaultKeyboard(), slow).arm_snaps, 61);
+}
+
+// The right index finger takes another shape for the same pad within 2 ms (its DIP 0.8 rad
+// further bent, its MCP and PIP solved to keep the pad where it was): a flip, one step at 60 fps
+// (48 rad/s for the DIP).
+// The same jump of the DIP alone moves the pad, and is no flip.
+TEST(MotionMetricsTest, AFingerTurningFastWithItsPadStillIsAFlip) {
+  const ArmModel left(ArmModelOptions{}, Side::kLeft), right(ArmModelOptions{}, Side::kRight);
+  const int index = FingerFirstJoint(2);
+  const JointVector q0 = right.q_b();
+  ArmData data;
+  ForwardKinematics(right, q0, &data);
+  const Eigen::Vector3d pad = data.p_KP[1];
+  // The MCP and PIP that put the pad back with the DIP bent further (Gauss-Newton, the
+  // Jacobian by central differences; the three axes are parallel, so the pad has one shape
+  // for each DIP angle near this one).
+  JointVector q1 = q0;
+  q1[index + 3] += 0.8;
+  const auto pad_at = [&](const JointVector& q) {
+    ForwardKinematics(right, q, &data);
+    return Eigen::Vector3d(data.p_KP[1]);
+  };
+  for (int iteration = 0; iteration < 30; ++iteration) {
+    Eigen::Matrix<double, 3, 2> jacobian;
+    for (int c = 0; c < 2; ++c) {
+      JointVector plus = q1, minus = q1;
+      plus[index + 1 + c] += 1e-6;
+      minus[index + 1 + c] -= 1e-6;
+      jacobian.col(c) = (pad_at(plus) - pad_at(minus)) / 2e-6;
+    }
+    const Eigen::Vector2d step =
+        jacobian.colPivHouseholderQr().solve(Eigen::Vector3d(pad - pad_at(q1)));
+    q1[index + 1] += step[0];
+    q1[index + 2] += step[1];
+  }
+  ASSERT_LT((pad_at(q1) - pad).norm(), 1e-7);
+  ASSERT_GT((q1 - q0).cwiseAbs().maxCoeff(), 0.7);
+  const auto flips = [&](const JointVector& q_after) {
+    ArmTrack track;
+    track.time_s = {0.0, 1.0, 1.002, 2.0};
+    track.q = {q0, q0, q_after, q_after};
+    track.residual_m = {0, 0, 0, 0};
+    track.status = std::vector<IkStatus>(4, IkStatus::kConverged);
+    const Motion motion(StillTrack(left), track, Interpolation::kLinear);
+    return ComputeMotionMetrics(motion, {}, left, right, DefaultKeyboard()).finger_flips;
+  };
+  EXPECT_EQ(flips(q1), 1);
+  JointVector bent = q0;
+  bent[index + 3] += 0.8;
+  EXPECT_GT((pad_at(bent) - pad).norm(), 0.005);
+  EXPECT_EQ(flips(bent), 0);
+  EXPECT_EQ(flips(q0), 0);
 }
 
 }  // namespace
