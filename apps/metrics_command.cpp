@@ -1,8 +1,10 @@
 // `pianohands metrics MOTION.json`: how well a motion plays its notes, and how naturally.
+#include <algorithm>
 #include <cstdio>
 #include <iostream>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "apps/commands.h"
 #include "apps/motion_json.h"
@@ -17,6 +19,37 @@ struct MetricsFlags {
   bool json = false;
 };
 
+// The joints on a limit in at least a tenth of the frames, most often first: where the solver
+// has run out of range, and the rest of the arm takes the task.
+void PrintOnLimit(const solver::MotionMetrics& m) {
+  struct Entry {
+    double share;
+    std::string text;
+  };
+  std::vector<Entry> entries;
+  for (int s = 0; s < 2; ++s) {
+    for (int j = 0; j < solver::kNumJoints; ++j) {
+      for (int end = 0; end < 2; ++end) {
+        const long frames = end == 0 ? m.on_limit[s][j].lower : m.on_limit[s][j].upper;
+        const double share = m.frames > 0 ? double(frames) / m.frames : 0.0;
+        if (share < 0.1) continue;
+        char text[96];
+        std::snprintf(text, sizeof text, "%s %s %s %.0f%%", s == 0 ? "left" : "right",
+                      std::string(solver::kJointNames[j]).c_str(), end == 0 ? "lower" : "upper",
+                      100 * share);
+        entries.push_back({share, text});
+      }
+    }
+  }
+  std::stable_sort(entries.begin(), entries.end(),
+                   [](const Entry& a, const Entry& b) { return a.share > b.share; });
+  std::printf("joints on a limit (in 10%% of the frames or more):");
+  if (entries.empty()) std::printf(" none");
+  for (std::size_t i = 0; i < entries.size(); ++i)
+    std::printf("%s %s", i == 0 ? "" : ",", entries[i].text.c_str());
+  std::printf("\n");
+}
+
 void PrintText(const LoadedMotion& l, const solver::MotionMetrics& m,
                const solver::MetricsOptions& options) {
   const MotionConfig& c = l.config;
@@ -30,6 +63,7 @@ void PrintText(const LoadedMotion& l, const solver::MotionMetrics& m,
   std::printf("false presses: %ld (deepest %.3f of the dip)\n", m.false_presses,
               m.max_false_depression);
   std::printf("joint-limit violations: %ld\n", m.limit_violations);
+  PrintOnLimit(m);
   std::printf("prior energy E(q): mean %.3f max %.3f\n", m.mean_prior_energy, m.max_prior_energy);
   std::printf("fingertips: peak speed %.3f m/s, mean squared jerk %.4g (m/s^3)^2\n",
               m.peak_fingertip_speed_mps, m.mean_squared_jerk);

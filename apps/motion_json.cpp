@@ -130,6 +130,18 @@ json KeyPosesJson(const solver::Motion& motion) {
 }
 
 json MetricsJson(const solver::MotionMetrics& m) {
+  // Only the joints that were on a limit at all, as frame counts.
+  json on_limit = json::array();
+  for (int s = 0; s < 2; ++s) {
+    for (int j = 0; j < solver::kNumJoints; ++j) {
+      const solver::MotionMetrics::OnLimit& c = m.on_limit[s][j];
+      if (c.lower == 0 && c.upper == 0) continue;
+      on_limit.push_back({{"arm", s == 0 ? "left" : "right"},
+                          {"joint", solver::kJointNames[j]},
+                          {"lower_frames", c.lower},
+                          {"upper_frames", c.upper}});
+    }
+  }
   return {{"frames", m.frames},
           {"precision", m.precision},
           {"recall", m.recall},
@@ -144,6 +156,7 @@ json MetricsJson(const solver::MotionMetrics& m) {
           {"false_presses", m.false_presses},
           {"max_false_depression", m.max_false_depression},
           {"limit_violations", m.limit_violations},
+          {"on_limit", on_limit},
           {"mean_prior_energy", m.mean_prior_energy},
           {"max_prior_energy", m.max_prior_energy},
           {"peak_fingertip_speed_mps", m.peak_fingertip_speed_mps},

@@ -158,8 +158,11 @@ MotionMetrics ComputeMotionMetrics(const Motion& motion, const std::vector<score
         m.arm_snaps += speed > o.arm_snap_rad_s;
       }
       previous_q[s] = q;
-      for (int j = 0; j < kNumJoints; ++j)
+      for (int j = 0; j < kNumJoints; ++j) {
         m.limit_violations += q(j) < model.lower()(j) - 1e-9 || q(j) > model.upper()(j) + 1e-9;
+        m.on_limit[s][j].lower += q(j) <= model.lower()(j) + o.on_limit_rad;
+        m.on_limit[s][j].upper += q(j) >= model.upper()(j) - o.on_limit_rad;
+      }
       const double e = model.PriorEnergy(q);
       energy_sum += e;
       m.max_prior_energy = std::max(m.max_prior_energy, e);

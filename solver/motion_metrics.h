@@ -1,6 +1,8 @@
 // Quality measures of a Motion against its notes: key presses, onsets, limits, prior, smoothness.
 #pragma once
 
+#include <array>
+#include <numbers>
 #include <vector>
 
 #include "scores/performance.h"
@@ -43,6 +45,10 @@ struct MetricsOptions {
   // index, pre-keying E3), which is the hand's motion and not a flip. 1 mm is a held pad's drift.
   double finger_flip_rad_s = 30.0;
   double still_pad_m = 0.001;
+  // A joint within this of one of its limits is on it, rad (0.5°): a joint held on its limit
+  // has nothing left to give, and the rest of the arm takes the task (the chords' right wrist
+  // on its ulnar limit turns the fingers into a claw).
+  double on_limit_rad = 0.5 * std::numbers::pi / 180.0;
 };
 
 struct MotionMetrics {
@@ -65,6 +71,12 @@ struct MotionMetrics {
   double max_false_depression = 0;
   // Frame × arm × joint samples outside the limits.
   long limit_violations = 0;
+  // Frames with a joint on its lower or upper limit (MetricsOptions::on_limit_rad), by arm
+  // (0 left, 1 right) and joint (kJointNames).
+  struct OnLimit {
+    long lower = 0, upper = 0;
+  };
+  std::array<std::array<OnLimit, kNumJoints>, 2> on_limit{};
   // Eq. (7) over frames and both arms.
   double mean_prior_energy = 0, max_prior_energy = 0;
   // Fingertip pads of both hands, by finite differences at fps: m/s and (m/s³)².

@@ -74,6 +74,23 @@ TEST(MotionMetricsCommandTest, FileMetricsEqualTheInMemoryOnes) {
   EXPECT_DOUBLE_EQ(file.at("peak_arm_speed_rad_s").get<double>(), m.peak_arm_speed_rad_s);
   EXPECT_EQ(file.at("arm_snaps").get<long>(), m.arm_snaps);
   EXPECT_EQ(file.at("finger_flips").get<long>(), m.finger_flips);
+  // The joints on a limit: every one that was, by arm, with its frames at each end.
+  std::size_t on_limit = 0;
+  for (int s = 0; s < 2; ++s) {
+    for (int j = 0; j < solver::kNumJoints; ++j) {
+      const solver::MotionMetrics::OnLimit& c = m.on_limit[s][j];
+      if (c.lower == 0 && c.upper == 0) continue;
+      ASSERT_LT(on_limit, file.at("on_limit").size());
+      const nlohmann::json& entry = file.at("on_limit").at(on_limit++);
+      EXPECT_EQ(entry.at("arm").get<std::string>(), s == 0 ? "left" : "right");
+      EXPECT_EQ(entry.at("joint").get<std::string>(), std::string(solver::kJointNames[j]));
+      EXPECT_EQ(entry.at("lower_frames").get<long>(), c.lower);
+      EXPECT_EQ(entry.at("upper_frames").get<long>(), c.upper);
+    }
+  }
+  EXPECT_EQ(file.at("on_limit").size(), on_limit);
+  // q_b's pronation is on its upper limit: at least the arm at rest there.
+  EXPECT_GT(on_limit, 0u);
   // Where the fastest arm step is: a joint of one arm, named, at a time of the motion.
   ASSERT_GE(m.peak_arm_joint, 0);
   EXPECT_EQ(file.at("peak_arm_side").get<std::string>(),

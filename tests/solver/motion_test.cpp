@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <numbers>
 #include <string>
 #include <utility>
 #include <vector>
@@ -604,6 +605,36 @@ TEST(MotionMetricsTest, AFingerTurningFastWithItsPadStillIsAFlip) {
   EXPECT_GT((pad_at(bent) - pad).norm(), 0.005);
   EXPECT_EQ(flips(bent), 0);
   EXPECT_EQ(flips(q0), 0);
+}
+
+// q_b has the forearm's pronation on its upper limit (80°, palm down): every frame of both arms.
+// The right wrist goes onto its ulnar limit at 1 s and stays there to 2 s: 61 of the 121 frames
+// at 60 fps (1.0 … 2.0 s); 0.4° off the limit is on it, 0.6° is not (on_limit_rad 0.5°).
+TEST(MotionMetricsTest, CountsTheFramesWithAJointOnALimit) {
+  const ArmModel left(ArmModelOptions{}, Side::kLeft), right(ArmModelOptions{}, Side::kRight);
+  const double degree = std::numbers::pi / 180;
+  const auto on_limit = [&](double off_rad) {
+    JointVector ulnar = right.q_b();
+    ulnar[kWristDeviation] = right.lower()[kWristDeviation] + off_rad;
+    ArmTrack track;
+    track.time_s = {0.0, 0.999, 1.0, 2.0};
+    track.q = {right.q_b(), right.q_b(), ulnar, ulnar};
+    track.residual_m = {0, 0, 0, 0};
+    track.status = std::vector<IkStatus>(4, IkStatus::kConverged);
+    const Motion motion(StillTrack(left), track, Interpolation::kLinear);
+    return ComputeMotionMetrics(motion, {}, left, right, DefaultKeyboard());
+  };
+  const MotionMetrics m = on_limit(0.4 * degree);
+  ASSERT_EQ(m.frames, 121);
+  EXPECT_EQ(m.on_limit[1][kWristDeviation].lower, 61);
+  EXPECT_EQ(m.on_limit[1][kWristDeviation].upper, 0);
+  EXPECT_EQ(m.on_limit[0][kWristDeviation].lower, 0);
+  for (int s = 0; s < 2; ++s) {
+    EXPECT_EQ(m.on_limit[s][kForearmPronation].upper, 121);
+    EXPECT_EQ(m.on_limit[s][kElbowFlexion].lower + m.on_limit[s][kElbowFlexion].upper, 0);
+  }
+  EXPECT_EQ(m.limit_violations, 0);
+  EXPECT_EQ(on_limit(0.6 * degree).on_limit[1][kWristDeviation].lower, 0);
 }
 
 }  // namespace
